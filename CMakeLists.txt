@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.13.4)
+
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+deal_ii_initialize_cached_variables()
+project(lamella LANGUAGES CXX)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+# The model library: every module registers itself at load time, so it is a
+# shared library (a static one would drop registrations nobody references).
+file(GLOB_RECURSE LAMELLA_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/source/*.cc)
+list(FILTER LAMELLA_SOURCES EXCLUDE REGEX "source/app/main\\.cc$")
+add_library(lamella_core SHARED ${LAMELLA_SOURCES})
+target_include_directories(lamella_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+deal_ii_setup_target(lamella_core)
+
+add_executable(lamella source/app/main.cc)
+target_link_libraries(lamella lamella_core)
+deal_ii_setup_target(lamella)
+
+add_executable(lamella-benchmark benchmarks/wave_benchmark.cc)
+target_link_libraries(lamella-benchmark lamella_core)
+deal_ii_setup_target(lamella-benchmark)
+
+enable_testing()
+add_subdirectory(tests)

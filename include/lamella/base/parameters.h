@@ -1,0 +1,79 @@
+#pragma once
+
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace lamella
+{
+  /// The scene's parameter file: a deal.II ParameterHandler plus what is
+  /// needed to blame a value on the place it came from (file and line, or a
+  /// command-line override), so every input error is one precise line.
+  class Parameters
+  {
+  public:
+    explicit Parameters(dealii::ParameterHandler &handler);
+
+    /// Reads @p file (strictly: unknown entries are errors), then applies
+    /// overrides of the form "Section/Sub/Entry=value".
+    void parse(const std::string &file, const std::vector<std::string> &overrides);
+
+    void enter(const std::string &subsection);
+    void leave();
+
+    std::string  get(const std::string &entry) const;
+    double       get_double(const std::string &entry) const;
+    long         get_integer(const std::string &entry) const;
+    bool         get_bool(const std::string &entry) const;
+    /// A double that must be > 0.
+    double       get_positive(const std::string &entry) const;
+    std::vector<std::string> get_list(const std::string &entry) const;
+
+    /// Throws InputError "FILE:LINE: Section/Entry = value: PROBLEM".
+    [[noreturn]] void fail(const std::string &entry, const std::string &problem) const;
+
+    /// Where the current value of @p entry in the current section was set.
+    std::string origin(const std::string &entry) const;
+
+    /// A path relative to the working directory, else to the .prm's folder.
+    std::string resolve_path(const std::string &path) const;
+
+    const std::string &file_name() const { return file; }
+    dealii::ParameterHandler &handler() { return prm; }
+
+  private:
+    std::string path_of(const std::string &entry) const;
+
+    dealii::ParameterHandler &prm;
+    std::string               file;
+    std::vector<std::string>  section;
+    std::set<std::string>     overridden;
+  };
+
+  /// Enters a subsection for the lifetime of the guard.
+  class Subsection
+  {
+  public:
+    Subsection(Parameters &p, const std::string &name) : p(p) { p.enter(name); }
+    ~Subsection() { p.leave(); }
+    Subsection(const Subsection &) = delete;
+    Subsection &operator=(const Subsection &) = delete;
+
+  private:
+    Parameters &p;
+  };
+
+  /// Parses "a=1, b=2.5" into named constants for muParser expressions.
+  std::map<std::string, double> parse_constants(Parameters &p, const std::string &entry);
+
+  /// A muParser expression of x, y, z (m) and t (s) from entry @p entry of
+  /// the current section; errors name the entry. Scalar.
+  std::unique_ptr<dealii::FunctionParser<3>>
+  parse_expression(Parameters &p, const std::string &entry,
+                   const std::map<std::string, double> &constants);
+} // namespace lamella

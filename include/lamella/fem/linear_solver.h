@@ -1,0 +1,47 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/vector.h>
+
+#include <lamella/base/parameters.h>
+
+#include <memory>
+#include <string>
+
+namespace lamella
+{
+  /// How symmetric positive definite systems are solved: a sparse direct
+  /// factorisation (UMFPACK, factored once while the matrix is unchanged) or
+  /// CG preconditioned by Trilinos ML algebraic multigrid.
+  struct LinearSolverSettings
+  {
+    std::string  method         = "direct";
+    double       tolerance      = 1e-12;
+    unsigned int max_iterations = 1000;
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void        parse_parameters(Parameters &prm);
+  };
+
+  class SPDSolver
+  {
+  public:
+    /// Factors or builds the preconditioner; @p matrix must outlive this.
+    void initialize(const dealii::SparseMatrix<double> &matrix,
+                    const LinearSolverSettings &settings);
+    /// Solves A x = b; x is the initial guess for CG. Returns iterations (1
+    /// for the direct solver). Throws NumericalBreakdown if CG fails.
+    unsigned int solve(const dealii::Vector<double> &b, dealii::Vector<double> &x) const;
+
+    const std::string &method() const { return settings.method; }
+
+  private:
+    const dealii::SparseMatrix<double>                      *matrix = nullptr;
+    LinearSolverSettings                                     settings;
+    std::unique_ptr<dealii::SparseDirectUMFPACK>             direct;
+    std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
+  };
+} // namespace lamella

@@ -1,0 +1,93 @@
+#pragma once
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_simplex_p.h>
+#include <deal.II/fe/mapping_fe.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/lac/vector.h>
+
+#include <lamella/mesh/surface_mesh.h>
+
+#include <array>
+#include <set>
+#include <vector>
+
+namespace lamella
+{
+  using Vector  = dealii::Vector<double>;
+  using Tangent = dealii::Tensor<1, 3>;
+
+  /// P1 thickness-like fields and P0 tangent fields on a triangulated
+  /// surface (MODEL.md section 1). Degree of freedom i is mesh vertex i, cell
+  /// t is mesh triangle t. Assembled once per mesh (both cores), used by
+  /// every stage.
+  class SurfaceFEM
+  {
+  public:
+    explicit SurfaceFEM(const SurfaceMesh &mesh);
+
+    const SurfaceMesh                   &mesh() const { return *surface; }
+    const dealii::Triangulation<2, 3>   &triangulation() const { return tria; }
+    const dealii::DoFHandler<2, 3>      &dof_handler() const { return dofs; }
+    const dealii::Mapping<2, 3>         &mapping() const { return *map; }
+    const dealii::SparsityPattern       &sparsity_pattern() const { return sparsity; }
+    unsigned int n_dofs() const { return dofs.n_dofs(); }
+    unsigned int n_cells() const { return tria.n_active_cells(); }
+
+    /// Consistent P1 mass M, lumped (barycentric) mass diag, stiffness K
+    /// (the cotangent Laplace-Beltrami).
+    const dealii::SparseMatrix<double> &mass_matrix() const { return mass; }
+    const Vector                       &lumped_mass() const { return lumped; }
+    const dealii::SparseMatrix<double> &stiffness_matrix() const { return stiffness; }
+
+    /// G: P1 -> P0, the gradient in each triangle's plane.
+    void gradient(const Vector &field, std::vector<Tangent> &grad) const;
+    /// D(w)_i = -sum_T |T| w_T . grad(phi_i)|_T; D = -G^T A, D G = -K.
+    void divergence(const std::vector<Tangent> &w, Vector &out) const;
+
+    const std::vector<double>  &cell_areas() const { return area; }
+    const std::vector<Tangent> &cell_normals() const { return normal; }
+    const std::array<Tangent, 3> &shape_gradients(unsigned int cell) const
+    {
+      return grad_phi[cell];
+    }
+    const std::array<unsigned int, 3> &cell_dofs(unsigned int cell) const
+    {
+      return surface->triangles[cell];
+    }
+
+    double total_area() const;
+    /// (1/3) sum_T |T| x_T . n_T: exact for the polyhedron when it is closed.
+    double enclosed_volume() const;
+    /// int f dA = 1^T M f.
+    double integrate(const Vector &field) const;
+
+    /// Nodal interpolation of f at the vertices.
+    void interpolate(const dealii::Function<3> &f, Vector &field) const;
+    /// || field - f ||_{L2(surface)}, by quadrature of degree 4.
+    double l2_error(const Vector &field, const dealii::Function<3> &f) const;
+
+    /// Vertices on wires with any of the given ids (all wires if empty).
+    std::vector<unsigned int>
+    wire_vertices(const std::set<dealii::types::boundary_id> &ids) const;
+
+  private:
+    void assemble();
+
+    const SurfaceMesh                         *surface;
+    dealii::Triangulation<2, 3>                tria;
+    dealii::FE_SimplexP<2, 3>                  fe;
+    std::unique_ptr<dealii::MappingFE<2, 3>>   map;
+    dealii::DoFHandler<2, 3>                   dofs;
+    dealii::SparsityPattern                    sparsity;
+    dealii::SparseMatrix<double>               mass, stiffness;
+    Vector                                     lumped;
+    std::vector<double>                        area;
+    std::vector<Tangent>                       normal;
+    std::vector<std::array<Tangent, 3>>        grad_phi;
+  };
+} // namespace lamella

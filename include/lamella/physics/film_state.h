@@ -1,0 +1,33 @@
+#pragma once
+
+#include <lamella/fem/surface_fem.h>
+#include <lamella/mesh/surface_mesh.h>
+
+#include <memory>
+
+namespace lamella
+{
+  /// Material constants of the soap solution (SI).
+  struct FilmMaterial
+  {
+    double density         = 1000;  ///< rho [kg/m^3]
+    double surface_tension = 0.025; ///< sigma [N/m], drives normal motion
+    double flow_tension    = 0.025; ///< sigma_f [N/m], drives thickness waves
+    /// c^2 = sigma_f / rho: the squared speed of thickness waves (eq. 24).
+    double wave_speed_squared() const { return flow_tension / density; }
+  };
+
+  /// Everything a time step reads and writes. The mesh is the model's own;
+  /// fem is built on it and must be rebuilt when it changes.
+  struct FilmState
+  {
+    SurfaceMesh                 mesh;
+    std::unique_ptr<SurfaceFEM> fem;
+    FilmMaterial                material;
+
+    Vector       thickness;      ///< h [m], P1
+    Vector       thickness_rate; ///< dh/dt [m/s], P1 (wave equation, split scheme)
+    double       time = 0;
+    unsigned int step = 0;
+  };
+} // namespace lamella

@@ -1,0 +1,27 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <lamella/base/parameters.h>
+#include <lamella/base/registry.h>
+#include <lamella/physics/film_state.h>
+
+#include <string>
+
+namespace lamella
+{
+  /// One stage of the time step (ARCHITECTURE.md: body forces, advection,
+  /// thickness/flow scheme, evaporation, ...). A scene lists the stages it
+  /// needs by name; an unlisted stage is never built and costs nothing.
+  class Stage
+  {
+  public:
+    virtual ~Stage() = default;
+    virtual void parse_parameters(Parameters &prm) = 0;
+    /// Once per mesh and time step size: factor, precompute, check limits.
+    virtual void initialize(FilmState &state, double dt) = 0;
+    virtual void advance(FilmState &state, double dt) = 0;
+    /// A sentence that helps explain a blow-up (e.g. a stability limit).
+    virtual std::string diagnose(double /*dt*/) const { return ""; }
+  };
+} // namespace lamella

@@ -1,0 +1,357 @@
+#include <deal.II/base/timer.h>
+
+#include <lamella/app/simulation.h>
+#include <lamella/base/errors.h>
+#include <lamella/io/output.h>
+#include <lamella/io/progress.h>
+#include <lamella/mesh/mesh_source.h>
+#include <lamella/fem/linear_solver.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace lamella
+{
+  namespace
+  {
+    /// Users write thickness in nm; the model works in m.
+    class Nanometres : public dealii::Function<3>
+    {
+    public:
+      explicit Nanometres(std::unique_ptr<dealii::FunctionParser<3>> f)
+        : nm(std::move(f))
+      {}
+      double value(const dealii::Point<3> &p, unsigned int = 0) const override
+      {
+        nm->set_time(this->get_time());
+        return 1e-9 * nm->value(p);
+      }
+
+    private:
+      std::unique_ptr<dealii::FunctionParser<3>> nm;
+    };
+
+    std::string json_number(double v)
+    {
+      if (!std::isfinite(v))
+        return "null";
+      std::ostringstream s;
+      s << std::setprecision(10) << v;
+      return s.str();
+    }
+
+    std::string json_row(const DiagnosticsRow &r)
+    {
+      std::ostringstream s;
+      s << "{\"step\": " << r.step << ", \"time\": " << json_number(r.time)
+        << ", \"mass_kg\": " << json_number(r.mass)
+        << ", \"relative_mass_drift\": " << json_number(r.mass_drift)
+        << ", \"min_thickness_nm\": " << json_number(r.min_thickness_nm)
+        << ", \"max_thickness_nm\": " << json_number(r.max_thickness_nm)
+        << ", \"wave_energy\": " << json_number(r.wave_energy) << ", \"l2_error_nm\": "
+        << (r.l2_error_nm >= 0 ? json_number(r.l2_error_nm) : "null") << "}";
+      return s.str();
+    }
+
+    std::string json_string(const std::string &text)
+    {
+      std::string out = "\"";
+      for (const char ch : text)
+        out += (ch == '"' || ch == '\\') ? std::string("\\") + ch : std::string(1, ch);
+      return out + "\"";
+    }
+  } // namespace
+
+  void Simulation::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Simulation");
+    prm.declare_entry("Name", "scene", Patterns::Anything(),
+                      "Name of the scene; output files are called after it.");
+    prm.declare_entry("Stages", "thickness waves",
+                      Patterns::MultipleSelection(Registry<Stage>::names()),
+                      "The stages of a time step, in order. Only listed stages are "
+                      "built." + Registry<Stage>::documentation());
+    prm.declare_entry("Time step", "1e-4", Patterns::Double(0), "dt [s].");
+    prm.declare_entry("End time", "0.1", Patterns::Double(0),
+                      "Simulated time [s]; the run takes ceil(End time / dt) steps.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Physics");
+    prm.declare_entry("Density", "1000", Patterns::Double(0), "rho [kg/m^3].");
+    prm.declare_entry("Surface tension", "0.025", Patterns::Double(0),
+                      "sigma [N/m] of each air-liquid interface (normal motion).");
+    prm.declare_entry("Flow tension", "0.025", Patterns::Double(0),
+                      "sigma_f [N/m]: thickness waves travel at c = sqrt(sigma_f/rho) "
+                      "and a draining film decays over c^2/g.");
+    prm.leave_subsection();
+
+    declare_mesh_parameters(prm);
+
+    prm.enter_subsection("Initial conditions");
+    prm.declare_entry("Function constants", "", Patterns::Anything(),
+                      "Named constants for every expression of the scene, e.g. "
+                      "'h0=500, eps=5, L=0.1'. Always defined: pi, rho, c (wave "
+                      "speed [m/s]).");
+    prm.declare_entry("Thickness", "500", Patterns::Anything(),
+                      "Initial thickness [nm] as a muParser expression of x, y, z [m].");
+    prm.declare_entry("Thickness rate", "0", Patterns::Anything(),
+                      "Initial dh/dt [nm/s], expression of x, y, z.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Analytic solution");
+    prm.declare_entry("Thickness", "", Patterns::Anything(),
+                      "Exact thickness [nm] as an expression of x, y, z, t, for "
+                      "verification scenes; empty: none. The RMS error is reported "
+                      "in diagnostics.csv and summary.json.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    prm.declare_entry("Directory", "output", Patterns::Anything(),
+                      "Folder for VTU/PVD, HDF5/XDMF, diagnostics.csv and "
+                      "summary.json, created if missing; empty: write nothing.");
+    prm.declare_entry("Formats", "vtu", Patterns::MultipleSelection("vtu|hdf5"),
+                      "Field output: 'vtu' (+ .pvd time series for ParaView), "
+                      "'hdf5' (+ .xdmf), both, or empty for none.");
+    prm.declare_entry("Interval", "0", Patterns::Integer(0),
+                      "Write fields every this many steps (0: first and last only).");
+    prm.declare_entry("Diagnostics interval", "1", Patterns::Integer(0),
+                      "Append to diagnostics.csv every this many steps (0: first "
+                      "and last only).");
+    prm.declare_entry("Progress", "true", Patterns::Bool(),
+                      "Show a progress line with ETA when run in a terminal.");
+    prm.leave_subsection();
+
+    LinearSolverSettings::declare_parameters(prm);
+    Registry<Stage>::declare_all(prm);
+  }
+
+  Simulation::Simulation(const std::string &parameter_file,
+                         const std::vector<std::string> &overrides)
+    : prm(handler)
+  {
+    declare_parameters(handler);
+    prm.parse(parameter_file, overrides);
+
+    {
+      Subsection s(prm, "Simulation");
+      name     = prm.get("Name");
+      dt       = prm.get_positive("Time step");
+      end_time = prm.get_positive("End time");
+      steps    = static_cast<unsigned int>(std::ceil(end_time / dt - 1e-9));
+      stage_names = prm.get_list("Stages");
+      if (stage_names.empty())
+        prm.fail("Stages", "a scene needs at least one stage");
+    }
+    {
+      Subsection s(prm, "Physics");
+      film.material.density         = prm.get_positive("Density");
+      film.material.surface_tension = prm.get_double("Surface tension");
+      film.material.flow_tension    = prm.get_positive("Flow tension");
+    }
+    {
+      Subsection s(prm, "Output");
+      output_directory = prm.get("Directory");
+      const auto formats = prm.get_list("Formats");
+      write_vtu  = std::find(formats.begin(), formats.end(), "vtu") != formats.end();
+      write_hdf5 = std::find(formats.begin(), formats.end(), "hdf5") != formats.end();
+      output_interval      = prm.get_integer("Interval");
+      diagnostics_interval = prm.get_integer("Diagnostics interval");
+      progress             = prm.get_bool("Progress");
+    }
+
+    film.mesh = create_mesh(prm);
+    film.fem  = std::make_unique<SurfaceFEM>(film.mesh);
+    setup_initial_fields(prm);
+
+    for (const auto &stage_name : stage_names)
+      {
+        auto stage = Registry<Stage>::create(stage_name);
+        stage->parse_parameters(prm);
+        try
+          {
+            stage->initialize(film, dt);
+          }
+        catch (const InputError &e)
+          {
+            Subsection s(prm, "Simulation");
+            throw InputError(prm.origin("Time step") + ": " + e.what());
+          }
+        stages.push_back(std::move(stage));
+      }
+  }
+
+  void Simulation::setup_initial_fields(Parameters &prm)
+  {
+    std::map<std::string, double> constants;
+    {
+      Subsection s(prm, "Initial conditions");
+      constants        = parse_constants(prm, "Function constants");
+      constants["rho"] = film.material.density;
+      constants["c"]   = std::sqrt(film.material.wave_speed_squared());
+
+      Nanometres thickness(parse_expression(prm, "Thickness", constants));
+      Nanometres rate(parse_expression(prm, "Thickness rate", constants));
+      film.fem->interpolate(thickness, film.thickness);
+      film.fem->interpolate(rate, film.thickness_rate);
+      for (unsigned int i = 0; i < film.thickness.size(); ++i)
+        if (!(film.thickness[i] > 0) || !std::isfinite(film.thickness_rate[i]))
+          {
+            const auto &x = film.mesh.vertices[i];
+            std::ostringstream where;
+            where << "at (" << x[0] << ", " << x[1] << ", " << x[2] << ") the thickness is "
+                  << 1e9 * film.thickness[i] << " nm and its rate "
+                  << 1e9 * film.thickness_rate[i]
+                  << " nm/s: the thickness must be positive and both finite";
+            prm.fail("Thickness", where.str());
+          }
+      initial_max_thickness = film.thickness.linfty_norm();
+    }
+    {
+      Subsection s(prm, "Analytic solution");
+      if (!prm.get("Thickness").empty())
+        exact_thickness =
+          std::make_unique<Nanometres>(parse_expression(prm, "Thickness", constants));
+    }
+  }
+
+  void Simulation::check_finite(const std::string &stage) const
+  {
+    // Blow-up detector: non-finite values, or thickness 100x beyond where
+    // it started (no film physics does that within a step).
+    const double bound = 100 * initial_max_thickness;
+    for (unsigned int i = 0; i < film.thickness.size(); ++i)
+      {
+        const double h = film.thickness[i];
+        if (std::isfinite(h) && std::abs(h) <= bound && std::isfinite(film.thickness_rate[i]))
+          continue;
+        std::ostringstream msg;
+        const auto &x = film.mesh.vertices[i];
+        msg << "step " << film.step << " (t = " << film.time << " s), stage '" << stage
+            << "': " << (std::isfinite(h) ? "thickness left its physical range"
+                                          : "thickness became non-finite")
+            << " (h = " << 1e9 * h << " nm at vertex " << i << ", (" << x[0] << ", "
+            << x[1] << ", " << x[2] << "); initial max " << 1e9 * initial_max_thickness
+            << " nm)";
+        for (const auto &s : stages)
+          if (!s->diagnose(dt).empty())
+            msg << "; " << s->diagnose(dt);
+        throw NumericalBreakdown(msg.str());
+      }
+  }
+
+  RunSummary Simulation::run()
+  {
+    namespace fs = std::filesystem;
+    const bool writes = !output_directory.empty();
+    if (writes)
+      {
+        std::error_code ec;
+        fs::create_directories(output_directory, ec);
+        if (ec)
+          {
+            Subsection s(prm, "Output");
+            prm.fail("Directory", "cannot create it: " + ec.message());
+          }
+      }
+
+    std::ostringstream   timer_log;
+    dealii::TimerOutput  timer(timer_log, dealii::TimerOutput::never,
+                               dealii::TimerOutput::wall_times);
+    Diagnostics          diagnostics(film);
+    FieldWriter          fields(output_directory, name, writes && write_vtu,
+                                writes && write_hdf5);
+    if (writes)
+      diagnostics.open_csv(output_directory + "/diagnostics.csv");
+
+    Vector     exact_values;
+    const auto output_fields = [&]() {
+      dealii::TimerOutput::Scope scope(timer, "output");
+      if (!exact_thickness)
+        return fields.write(film);
+      exact_thickness->set_time(film.time);
+      film.fem->interpolate(*exact_thickness, exact_values);
+      exact_values *= 1e9;
+      fields.write(film, {{"exact_thickness_nm", &exact_values}});
+    };
+
+    RunSummary summary;
+    const auto wall_start = std::chrono::steady_clock::now();
+    summary.initial = diagnostics.measure(film, exact_thickness.get());
+    diagnostics.append(summary.initial);
+    if (writes && (write_vtu || write_hdf5))
+      output_fields();
+
+    ProgressLine progress_line(steps, progress);
+    try
+      {
+        for (unsigned int n = 1; n <= steps; ++n)
+          {
+            for (unsigned int k = 0; k < stages.size(); ++k)
+              {
+                dealii::TimerOutput::Scope scope(timer, stage_names[k]);
+                stages[k]->advance(film, dt);
+                check_finite(stage_names[k]);
+              }
+            film.step = n;
+            film.time = n * dt;
+
+            const bool last = (n == steps);
+            if (last || (diagnostics_interval && n % diagnostics_interval == 0))
+              {
+                dealii::TimerOutput::Scope scope(timer, "diagnostics");
+                summary.final = diagnostics.measure(film, exact_thickness.get());
+                diagnostics.append(summary.final);
+              }
+            if (writes && (write_vtu || write_hdf5) &&
+                (last || (output_interval && n % output_interval == 0)))
+              output_fields();
+            progress_line.update(n, film.time);
+          }
+      }
+    catch (const NumericalBreakdown &breakdown)
+      {
+        progress_line.finish();
+        summary.status    = "numerical breakdown";
+        summary.diagnosis = breakdown.what();
+      }
+    progress_line.finish();
+
+    summary.steps     = film.step;
+    summary.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    for (const auto &[section, seconds] :
+         timer.get_summary_data(dealii::TimerOutput::total_wall_time))
+      summary.ms_per_step[section] = summary.steps ? 1e3 * seconds / summary.steps : 0;
+    if (writes)
+      write_summary(summary);
+    if (summary.status != "completed")
+      throw NumericalBreakdown(summary.diagnosis);
+    return summary;
+  }
+
+  void Simulation::write_summary(const RunSummary &s) const
+  {
+    std::ofstream out(output_directory + "/summary.json");
+    out << "{\n  \"scene\": " << json_string(name) << ",\n  \"status\": "
+        << json_string(s.status) << ",\n  \"diagnosis\": " << json_string(s.diagnosis)
+        << ",\n  \"vertices\": " << film.mesh.n_vertices()
+        << ",\n  \"triangles\": " << film.mesh.n_triangles()
+        << ",\n  \"time_step\": " << json_number(dt) << ",\n  \"steps\": " << s.steps
+        << ",\n  \"wall_time_s\": " << json_number(s.wall_time)
+        << ",\n  \"ms_per_step\": {";
+    bool first = true;
+    for (const auto &[section, ms] : s.ms_per_step)
+      {
+        out << (first ? "" : ", ") << json_string(section) << ": " << json_number(ms);
+        first = false;
+      }
+    out << "},\n  \"initial\": " << json_row(s.initial) << ",\n  \"final\": "
+        << json_row(s.final) << "\n}\n";
+  }
+} // namespace lamella

@@ -1,0 +1,239 @@
+#include <deal.II/base/utilities.h>
+
+#include <lamella/base/errors.h>
+#include <lamella/base/parameters.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace lamella
+{
+  namespace
+  {
+    std::string trim(const std::string &s)
+    {
+      return dealii::Utilities::trim(s);
+    }
+
+    /// Splits "A/B/Entry=value" into section path, entry and value.
+    void split_override(const std::string &text, std::vector<std::string> &path,
+                        std::string &entry, std::string &value)
+    {
+      const auto eq = text.find('=');
+      if (eq == std::string::npos)
+        throw InputError("override '" + text +
+                         "': expected 'Section/Entry=value'");
+      value     = trim(text.substr(eq + 1));
+      path      = dealii::Utilities::split_string_list(text.substr(0, eq), '/');
+      if (path.empty() || path.back().empty())
+        throw InputError("override '" + text + "': no entry name");
+      entry = path.back();
+      path.pop_back();
+    }
+
+    std::string join(const std::vector<std::string> &parts)
+    {
+      std::string out;
+      for (const auto &p : parts)
+        out += (out.empty() ? "" : "/") + p;
+      return out;
+    }
+  } // namespace
+
+  Parameters::Parameters(dealii::ParameterHandler &handler) : prm(handler) {}
+
+  void Parameters::parse(const std::string &file_name,
+                         const std::vector<std::string> &overrides)
+  {
+    file = file_name;
+    if (!std::ifstream(file).good())
+      throw InputError(file + ": cannot open the parameter file");
+    try
+      {
+        prm.parse_input(file, "", /*skip_undefined=*/false,
+                        /*assert_mandatory_entries_are_found=*/false);
+      }
+    catch (const dealii::ExceptionBase &exc)
+      {
+        throw InputError(one_line(exc));
+      }
+
+    for (const auto &text : overrides)
+      {
+        std::vector<std::string> path;
+        std::string              entry, value;
+        split_override(text, path, entry, value);
+        unsigned entered = 0;
+        try
+          {
+            for (const auto &s : path)
+              {
+                prm.enter_subsection(s);
+                ++entered;
+              }
+            prm.set(entry, value);
+          }
+        catch (const dealii::ExceptionBase &exc)
+          {
+            for (; entered > 0; --entered)
+              prm.leave_subsection();
+            throw InputError("override -s '" + text + "': " + one_line(exc));
+          }
+        for (; entered > 0; --entered)
+          prm.leave_subsection();
+        overridden.insert(join(path) + "/" + entry);
+      }
+  }
+
+  void Parameters::enter(const std::string &subsection)
+  {
+    prm.enter_subsection(subsection);
+    section.push_back(subsection);
+  }
+
+  void Parameters::leave()
+  {
+    prm.leave_subsection();
+    section.pop_back();
+  }
+
+  std::string Parameters::path_of(const std::string &entry) const
+  {
+    return join(section) + (section.empty() ? "" : "/") + entry;
+  }
+
+  std::string Parameters::origin(const std::string &entry) const
+  {
+    const std::string path = path_of(entry);
+    if (overridden.count(path))
+      return "command line (-s '" + path + "=...')";
+
+    // Walk the file as ParameterHandler does: subsection/end/set; the last
+    // assignment wins.
+    std::ifstream            in(file);
+    std::vector<std::string> open;
+    std::string              line;
+    unsigned                 number = 0, found = 0;
+    while (std::getline(in, line))
+      {
+        ++number;
+        line = trim(line.substr(0, line.find('#')));
+        if (line.rfind("subsection ", 0) == 0)
+          open.push_back(collapse_whitespace(line.substr(11)));
+        else if (line == "end" && !open.empty())
+          open.pop_back();
+        else if (line.rfind("set ", 0) == 0 && open == section)
+          {
+            const auto eq = line.find('=');
+            if (eq != std::string::npos &&
+                collapse_whitespace(line.substr(4, eq - 4)) == entry)
+              found = number;
+          }
+      }
+    return found ? file + ":" + std::to_string(found)
+                 : file + " (default value)";
+  }
+
+  void Parameters::fail(const std::string &entry, const std::string &problem) const
+  {
+    throw InputError(origin(entry) + ": " + path_of(entry) + " = '" +
+                     prm.get(entry) + "': " + problem);
+  }
+
+  std::string Parameters::get(const std::string &entry) const
+  {
+    return prm.get(entry);
+  }
+
+  double Parameters::get_double(const std::string &entry) const
+  {
+    return prm.get_double(entry);
+  }
+
+  long Parameters::get_integer(const std::string &entry) const
+  {
+    return prm.get_integer(entry);
+  }
+
+  bool Parameters::get_bool(const std::string &entry) const
+  {
+    return prm.get_bool(entry);
+  }
+
+  double Parameters::get_positive(const std::string &entry) const
+  {
+    const double v = prm.get_double(entry);
+    if (!(v > 0))
+      fail(entry, "must be positive");
+    return v;
+  }
+
+  std::vector<std::string> Parameters::get_list(const std::string &entry) const
+  {
+    return dealii::Utilities::split_string_list(prm.get(entry), ',');
+  }
+
+  std::string Parameters::resolve_path(const std::string &path) const
+  {
+    namespace fs = std::filesystem;
+    if (path.empty() || fs::path(path).is_absolute() || fs::exists(path))
+      return path;
+    const fs::path beside = fs::path(file).parent_path() / path;
+    return fs::exists(beside) ? beside.string() : path;
+  }
+
+  std::map<std::string, double> parse_constants(Parameters &p, const std::string &entry)
+  {
+    std::map<std::string, double> constants;
+    for (const auto &item : p.get_list(entry))
+      {
+        const auto eq = item.find('=');
+        if (eq == std::string::npos)
+          p.fail(entry, "expected 'name=value' pairs, got '" + item + "'");
+        const std::string name = trim(item.substr(0, eq));
+        try
+          {
+            constants[name] = std::stod(item.substr(eq + 1));
+          }
+        catch (const std::exception &)
+          {
+            p.fail(entry, "the value of '" + name + "' is not a number");
+          }
+      }
+    return constants;
+  }
+
+  std::unique_ptr<dealii::FunctionParser<3>>
+  parse_expression(Parameters &p, const std::string &entry,
+                   const std::map<std::string, double> &constants)
+  {
+    auto f = std::make_unique<dealii::FunctionParser<3>>(1);
+    std::map<std::string, double> all = constants;
+    all.emplace("pi", dealii::numbers::PI);
+    // deal.II echoes muParser's complaint to std::cerr over several lines;
+    // the error below says it once.
+    std::ostringstream muted;
+    struct Restore
+    {
+      std::streambuf *old;
+      ~Restore() { std::cerr.rdbuf(old); }
+    } restore{std::cerr.rdbuf(muted.rdbuf())};
+    try
+      {
+        f->initialize("x,y,z,t", p.get(entry), all, /*time_dependent=*/true);
+        // muParser reports unknown names only on first evaluation.
+        f->value(dealii::Point<3>());
+      }
+    catch (const dealii::ExceptionBase &exc)
+      {
+        p.fail(entry, "cannot evaluate the expression: " + one_line(exc));
+      }
+    catch (const std::exception &exc)
+      {
+        p.fail(entry, std::string("cannot evaluate the expression: ") + exc.what());
+      }
+    return f;
+  }
+} // namespace lamella

@@ -1,0 +1,79 @@
+#include <lamella/io/diagnostics.h>
+#include <lamella/physics/thickness_waves.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+
+namespace lamella
+{
+  namespace
+  {
+    std::vector<double> component_masses(const FilmState &state,
+                                          const std::vector<unsigned int> &component,
+                                          unsigned int n)
+    {
+      std::vector<double> mass(n, 0.);
+      const Vector       &area = state.fem->lumped_mass();
+      for (unsigned int i = 0; i < state.thickness.size(); ++i)
+        mass[component[i]] += state.material.density * area[i] * state.thickness[i];
+      return mass;
+    }
+  } // namespace
+
+  Diagnostics::Diagnostics(const FilmState &initial)
+  {
+    unsigned int n = 0;
+    const auto   per_triangle = triangle_components(initial.mesh, n);
+    vertex_component.assign(initial.mesh.n_vertices(), 0);
+    for (unsigned int t = 0; t < initial.mesh.n_triangles(); ++t)
+      for (const unsigned int v : initial.mesh.triangles[t])
+        vertex_component[v] = per_triangle[t];
+    initial_mass = component_masses(initial, vertex_component, n);
+  }
+
+  DiagnosticsRow Diagnostics::measure(const FilmState &state, dealii::Function<3> *exact) const
+  {
+    DiagnosticsRow row;
+    row.step = state.step;
+    row.time = state.time;
+    const auto mass = component_masses(state, vertex_component, initial_mass.size());
+    for (unsigned int c = 0; c < mass.size(); ++c)
+      {
+        row.mass += mass[c];
+        row.mass_drift = std::max(row.mass_drift,
+                                  std::abs(mass[c] - initial_mass[c]) / std::abs(initial_mass[c]));
+      }
+    const auto range = std::minmax_element(state.thickness.begin(), state.thickness.end());
+    row.min_thickness_nm = 1e9 * *range.first;
+    row.max_thickness_nm = 1e9 * *range.second;
+    row.wave_energy = wave_energy(*state.fem, state.material.wave_speed_squared(),
+                                  state.thickness, state.thickness_rate);
+    if (exact)
+      {
+        exact->set_time(state.time);
+        row.l2_error_nm = 1e9 * state.fem->l2_error(state.thickness, *exact) /
+                          std::sqrt(state.fem->total_area());
+      }
+    return row;
+  }
+
+  void Diagnostics::open_csv(const std::string &file_name)
+  {
+    csv.open(file_name);
+    csv << "step,time,mass_kg,relative_mass_drift,min_thickness_nm,max_thickness_nm,"
+           "wave_energy,l2_error_nm\n";
+  }
+
+  void Diagnostics::append(const DiagnosticsRow &r)
+  {
+    if (!csv.is_open())
+      return;
+    csv << r.step << ',' << std::setprecision(12) << r.time << ',' << r.mass << ','
+        << r.mass_drift << ',' << r.min_thickness_nm << ',' << r.max_thickness_nm << ','
+        << r.wave_energy << ',';
+    if (r.l2_error_nm >= 0)
+      csv << r.l2_error_nm;
+    csv << '\n';
+  }
+} // namespace lamella
