@@ -232,7 +232,8 @@ namespace lamella
           continue;
         std::ostringstream msg;
         const auto &x = film.mesh.vertices[i];
-        msg << "step " << film.step << " (t = " << film.time << " s), stage '" << stage
+        msg << "step " << film.step + 1 << " (t = " << film.time << " -> " << film.time + dt
+            << " s), stage '" << stage
             << "': " << (std::isfinite(h) ? "thickness left its physical range"
                                           : "thickness became non-finite")
             << " (h = " << 1e9 * h << " nm at vertex " << i << ", (" << x[0] << ", "

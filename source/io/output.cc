@@ -32,6 +32,9 @@ namespace lamella
         out.add_data_vector(scaled[k], extra[k].name);
       }
     out.build_patches(fem.mapping());
+    dealii::DataOutBase::VtkFlags flags;
+    flags.compression_level = dealii::DataOutBase::CompressionLevel::best_speed;
+    out.set_flags(flags);
 
     std::ostringstream stem;
     stem << base << "_" << std::setw(5) << std::setfill('0') << count++;

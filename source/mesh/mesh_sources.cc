@@ -48,9 +48,9 @@ namespace lamella
                         "Squares along the first and second edge (two triangles each).");
       prm.declare_entry("Wire ids", "1, 1, 1, 1",
                         dealii::Patterns::List(dealii::Patterns::Integer(0, 255), 4, 4),
-                        "Boundary ids of the sides: along the first edge at the origin, "
-                        "the far side of the second edge, the far side of the first edge, "
-                        "along the second edge at the origin.");
+                        "Wire (boundary) ids of the four sides, in the order: the first "
+                        "edge itself, the side opposite the second edge, the side "
+                        "opposite the first edge, the second edge itself.");
       prm.leave_subsection();
     }
 

@@ -1,0 +1,111 @@
+#pragma once
+
+// Shared by the verification programs: named checks that print PASS/FAIL
+// with the measured value, a results folder for the CSV tables that doc/
+// plots, and case selection from the command line.
+
+#include <deal.II/base/convergence_table.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace lamella::testing
+{
+  inline int &failures()
+  {
+    static int n = 0;
+    return n;
+  }
+
+  inline void check(const std::string &name, bool ok, double value, const std::string &expected)
+  {
+    std::printf("%s %s: %.6g (expected %s)\n", ok ? "PASS" : "FAIL", name.c_str(), value,
+                expected.c_str());
+    if (!ok)
+      ++failures();
+  }
+
+  /// Where CSV results go: $LAMELLA_RESULTS_DIR, else ./results.
+  inline std::string results_file(const std::string &name)
+  {
+    const char *env = std::getenv("LAMELLA_RESULTS_DIR");
+    const std::string dir = env ? env : "results";
+    std::filesystem::create_directories(dir);
+    return dir + "/" + name;
+  }
+
+  /// Order between consecutive rows: log(e_k-1/e_k) / log(r_k/r_k-1) for a
+  /// resolution r (cells per side, 1/h, steps per period).
+  inline std::vector<double> orders(const std::vector<double> &r, const std::vector<double> &e)
+  {
+    std::vector<double> p(r.size(), NAN);
+    for (unsigned int k = 1; k < r.size(); ++k)
+      p[k] = std::log(e[k - 1] / e[k]) / std::log(r[k] / r[k - 1]);
+    return p;
+  }
+
+  /// Prints a deal.II ConvergenceTable of (resolution, error) with the
+  /// order against the resolution column, and writes the same as CSV.
+  inline std::vector<double> convergence_table(const std::string &title, const std::string &csv,
+                                               const std::string &h_name,
+                                               const std::vector<double> &h,
+                                               const std::vector<double> &error,
+                                               const std::map<std::string, std::vector<double>> &extra = {})
+  {
+    dealii::ConvergenceTable table;
+    for (unsigned int k = 0; k < h.size(); ++k)
+      {
+        table.add_value(h_name, h[k]);
+        table.add_value("error", error[k]);
+        for (const auto &[name, values] : extra)
+          table.add_value(name, values[k]);
+      }
+    table.set_scientific("error", true);
+    // Against a reference column this is log(e_old/e_new)/log(r_new/r_old).
+    table.evaluate_convergence_rates("error", h_name, dealii::ConvergenceTable::reduction_rate_log2, 1);
+    std::cout << "\n" << title << "\n";
+    table.write_text(std::cout);
+    const auto p = orders(h, error);
+    std::ofstream out(results_file(csv));
+    out << h_name << ",error,order";
+    for (const auto &[name, values] : extra)
+      out << "," << name;
+    out << "\n";
+    for (unsigned int k = 0; k < h.size(); ++k)
+      {
+        out << h[k] << "," << error[k] << ",";
+        if (k)
+          out << p[k];
+        for (const auto &[name, values] : extra)
+          out << "," << values[k];
+        out << "\n";
+      }
+    return p;
+  }
+
+  /// Runs the cases named on the command line (all when none is named).
+  inline int run_cases(int argc, char **argv,
+                       const std::vector<std::pair<std::string, std::function<void()>>> &cases)
+  {
+    for (const auto &[name, body] : cases)
+      {
+        bool wanted = argc < 2;
+        for (int k = 1; k < argc; ++k)
+          wanted = wanted || name == argv[k];
+        if (!wanted)
+          continue;
+        std::cout << "== " << name << std::endl;
+        body();
+      }
+    std::cout << (failures() ? "FAILED: " : "OK: ") << failures() << " failed check(s)\n";
+    return failures() ? 1 : 0;
+  }
+} // namespace lamella::testing
