@@ -14,3 +14,11 @@ endfunction()
 
 lamella_test_program(test_fem identities volumes mean_curvature generators readers)
 lamella_test_program(test_waves square_space square_fixed_wires sphere_space temporal_order stability energy_and_mass)
+
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
+
+# The interference-colour module is plain C++ (no deal.II).
+add_executable(test_interference_colour interference_colour_test.cc)
+target_link_libraries(test_interference_colour lamella_core)
+deal_ii_setup_target(test_interference_colour)
+add_test(NAME interference_colour COMMAND test_interference_colour)

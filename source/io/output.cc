@@ -33,7 +33,7 @@ namespace lamella
       }
     out.build_patches(fem.mapping());
     dealii::DataOutBase::VtkFlags flags;
-    flags.compression_level = dealii::DataOutBase::CompressionLevel::best_speed;
+    flags.compression_level = dealii::DataOutBase::VtkFlags::best_speed;
     out.set_flags(flags);
 
     std::ostringstream stem;

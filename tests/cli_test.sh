@@ -1,0 +1,147 @@
+#!/usr/bin/env bash
+# The lamella executable as a user meets it: help, parameter listing, the
+# one-line error for every kind of bad input, exit codes, and the files a
+# run writes. Usage: cli_test.sh LAMELLA_BINARY SOURCE_DIR
+set -u
+lamella=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+pass() { echo "PASS $1"; passed=$((passed + 1)); }
+fail() { echo "FAIL $1"; failed=$((failed + 1)); }
+
+# expect_error NAME EXIT_CODE NEEDLE ARGS...: exit code, exactly one line on
+# stderr, containing NEEDLE, nothing on stdout but the banner, no output dir.
+expect_error() {
+  local name=$1 code=$2 needle=$3
+  shift 3
+  "$lamella" "$@" > "$work/out" 2> "$work/err"
+  local rc=$? lines
+  lines=$(wc -l < "$work/err")
+  if [ "$rc" -eq "$code" ] && [ "$lines" -eq 1 ] && grep -qF -- "$needle" "$work/err"; then
+    pass "$name: $(cat "$work/err")"
+  else
+    fail "$name: exit $rc (want $code), $lines stderr line(s) (want 1), want '$needle' in:"
+    cat "$work/err"
+  fi
+}
+
+scene() { # scene FILE TEXT: a small valid scene with TEXT appended
+  cat > "$1" <<PRM
+subsection Simulation
+  set Time step = 0.01
+  set End time  = 0.05
+end
+subsection Output
+  set Directory = $work/out-$(basename "$1" .prm)
+end
+$2
+PRM
+}
+
+# --- help and parameters -----------------------------------------------------
+"$lamella" --help | grep -q "usage: lamella" && pass "--help" || fail "--help"
+"$lamella" --print-parameters > "$work/all.prm" && pass "--print-parameters exits 0" || fail "--print-parameters"
+for entry in "Time step" "Stages" "Flow tension" "Source" "Refinement level" "File name" \
+             "Function constants" "Integrator" "Mass matrix" "Fixed-thickness wires" \
+             "Check stability limit" "Method" "Formats" "Diagnostics interval"; do
+  grep -q "set $entry *=" "$work/all.prm" || fail "--print-parameters lacks '$entry'"
+done
+# The listing is itself a valid scene: every printed default parses.
+"$lamella" "$work/all.prm" -s "Output/Directory=$work/defaults" -s "Simulation/End time=0.001" \
+  > /dev/null 2> "$work/err" && pass "the printed defaults run as a scene" \
+  || { fail "the printed defaults do not run"; cat "$work/err"; }
+
+# --- bad input: one line, file and line, exit 1 --------------------------------
+scene "$work/bad_value.prm" "subsection Physics
+  set Density = heavy
+end"
+expect_error "malformed value" 1 "bad_value.prm" "$work/bad_value.prm"
+expect_error "malformed value names the entry" 1 "Density" "$work/bad_value.prm"
+
+scene "$work/unknown.prm" "subsection Physics
+  set Densty = 1000
+end"
+expect_error "unknown entry" 1 "Densty" "$work/unknown.prm"
+
+scene "$work/range.prm" "subsection Physics
+  set Flow tension = -1
+end"
+expect_error "value out of range" 1 "Flow tension" "$work/range.prm"
+
+scene "$work/zero_dt.prm" ""
+expect_error "zero time step" 1 "must be positive" "$work/zero_dt.prm" -s "Simulation/Time step=0"
+
+scene "$work/nomesh.prm" "subsection Mesh
+  set Source = file
+  subsection File
+    set File name = does/not/exist.msh
+  end
+end"
+expect_error "missing mesh file names file:line" 1 "nomesh.prm:11" "$work/nomesh.prm"
+
+printf 'v 0 0 0\nv 1 0 0\nf 1 2 3\n' > "$work/broken.obj"
+scene "$work/brokenmesh.prm" "subsection Mesh
+  set Source = file
+  subsection File
+    set File name = $work/broken.obj
+  end
+end"
+expect_error "broken mesh file" 1 "broken.obj:3" "$work/brokenmesh.prm"
+
+scene "$work/expr.prm" "subsection Initial conditions
+  set Thickness = 500 + cos(
+end"
+expect_error "bad expression" 1 "Initial conditions/Thickness" "$work/expr.prm"
+
+scene "$work/negative.prm" "subsection Initial conditions
+  set Thickness = 500 - 10000*x
+end"
+expect_error "negative initial thickness" 1 "must be positive" "$work/negative.prm"
+
+scene "$work/unbalanced.prm" "subsection Physics
+  set Density = 1000"
+expect_error "missing 'end'" 1 "unbalanced.prm" "$work/unbalanced.prm"
+
+expect_error "missing parameter file" 1 "cannot open" "$work/none.prm"
+scene "$work/good.prm" ""
+expect_error "override of an unknown entry" 1 "Nope" "$work/good.prm" -s "Physics/Nope=1"
+expect_error "override with a bad value" 1 "Density" "$work/good.prm" -s "Physics/Density=-3"
+expect_error "malformed override" 1 "Section/Entry=value" "$work/good.prm" -s "Physics"
+expect_error "unknown option" 1 "--frobnicate" --frobnicate
+for f in bad_value unknown range nomesh brokenmesh expr negative unbalanced; do
+  [ -e "$work/out-$f" ] && fail "bad input '$f' left an output folder"
+done
+
+# --- runs: files, exit codes ----------------------------------------------------
+"$lamella" "$src/prm/capillary_waves_square.prm" -s "Output/Directory=$work/run" \
+  -s "Simulation/End time=0.1" -s "Output/Formats=vtu,hdf5" -s "Output/Interval=5" > "$work/out" 2>&1
+rc=$?
+[ $rc -eq 0 ] && pass "square scene runs" || { fail "square scene exit $rc"; cat "$work/out"; }
+for f in capillary_waves_square.pvd capillary_waves_square_00000.vtu capillary_waves_square.xdmf \
+         capillary_waves_square_00000.h5 diagnostics.csv summary.json; do
+  [ -s "$work/run/$f" ] && pass "run wrote $f" || fail "run did not write $f"
+done
+[ "$(grep -c '<DataSet' "$work/run/capillary_waves_square.pvd")" -eq 3 ] && pass "pvd lists 3 steps" \
+  || fail "pvd does not list 3 steps"
+grep -q '"status": "completed"' "$work/run/summary.json" && pass "summary.json: completed" || fail "summary status"
+grep -q '"thickness waves"' "$work/run/summary.json" && pass "summary.json: stage timing" || fail "summary timing"
+[ "$(head -1 "$work/run/diagnostics.csv")" = "step,time,mass_kg,relative_mass_drift,min_thickness_nm,max_thickness_nm,wave_energy,l2_error_nm" ] \
+  && pass "diagnostics.csv header" || fail "diagnostics.csv header"
+
+expect_error "explicit dt above the stability limit" 1 "exceeds the stability limit" \
+  "$src/prm/capillary_waves_square.prm" -s "Output/Directory=$work/unstable" \
+  -s "Thickness waves/Integrator=symplectic euler" -s "Simulation/Time step=0.1"
+expect_error "blow-up is stopped with a diagnosis" 3 "stage 'thickness waves'" \
+  "$src/prm/capillary_waves_square.prm" -s "Output/Directory=$work/blowup" \
+  -s "Thickness waves/Integrator=symplectic euler" -s "Simulation/Time step=0.1" \
+  -s "Thickness waves/Check stability limit=false"
+grep -q '"status": "numerical breakdown"' "$work/blowup/summary.json" \
+  && pass "breakdown recorded in summary.json" || fail "breakdown not in summary.json"
+if grep -qiE "nan|inf" "$work/blowup/diagnostics.csv"; then fail "diagnostics.csv has non-finite rows"; else pass "no garbage rows written"; fi
+
+echo "$passed passed, $failed failed"
+[ $failed -eq 0 ]
