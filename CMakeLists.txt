@@ -18,6 +18,15 @@ add_library(lamella_core SHARED ${LAMELLA_SOURCES})
 target_include_directories(lamella_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(lamella_core)
 
+# The same library against deal.II's debug build (assertions on), for the
+# unit tests of the FE core.
+option(LAMELLA_DEBUG_TESTS "Also build the FE unit tests against deal.II's debug library" ON)
+if(LAMELLA_DEBUG_TESTS)
+  add_library(lamella_core_debug SHARED ${LAMELLA_SOURCES})
+  target_include_directories(lamella_core_debug PUBLIC ${CMAKE_SOURCE_DIR}/include)
+  deal_ii_setup_target(lamella_core_debug DEBUG)
+endif()
+
 add_executable(lamella source/app/main.cc)
 target_link_libraries(lamella lamella_core)
 deal_ii_setup_target(lamella)

@@ -5,14 +5,33 @@ function(lamella_test_program name)
   target_link_libraries(${name} lamella_core)
   target_compile_definitions(${name} PRIVATE LAMELLA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   deal_ii_setup_target(${name})
+  lamella_add_cases(${name} ${ARGN})
+endfunction()
+
+# Results (CSV) go to build/results; debug programs keep theirs apart so
+# cases running side by side never share a file.
+function(lamella_add_cases name)
+  set(dir ${CMAKE_BINARY_DIR}/results)
+  if(name MATCHES "\\.debug$")
+    set(dir ${CMAKE_BINARY_DIR}/results/debug)
+  endif()
   foreach(case ${ARGN})
     add_test(NAME ${name}.${case} COMMAND ${name} ${case})
     set_tests_properties(${name}.${case} PROPERTIES
-      ENVIRONMENT "LAMELLA_RESULTS_DIR=${CMAKE_BINARY_DIR}/results")
+      ENVIRONMENT "LAMELLA_RESULTS_DIR=${dir}")
   endforeach()
 endfunction()
 
 lamella_test_program(test_fem identities volumes mean_curvature generators readers)
+
+# The FE core's unit tests once more with deal.II's assertions on.
+if(LAMELLA_DEBUG_TESTS)
+  add_executable(test_fem.debug test_fem.cc)
+  target_link_libraries(test_fem.debug lamella_core_debug)
+  target_compile_definitions(test_fem.debug PRIVATE LAMELLA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  deal_ii_setup_target(test_fem.debug DEBUG)
+  lamella_add_cases(test_fem.debug identities generators readers)
+endif()
 lamella_test_program(test_waves square_space square_fixed_wires sphere_space temporal_order stability energy_and_mass)
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})

@@ -29,8 +29,9 @@ namespace lamella
 
     struct Copy
     {
-      dealii::FullMatrix<double>                   mass{3, 3}, stiffness{3, 3};
-      std::vector<dealii::types::global_dof_index> dof_indices{3};
+      dealii::FullMatrix<double>                   mass = dealii::FullMatrix<double>(3, 3);
+      dealii::FullMatrix<double>                   stiffness = dealii::FullMatrix<double>(3, 3);
+      std::vector<dealii::types::global_dof_index> dof_indices = std::vector<dealii::types::global_dof_index>(3);
     };
   } // namespace
 

@@ -75,9 +75,11 @@ namespace lamella
     std::vector<unsigned int>
     wire_vertices(const std::set<dealii::types::boundary_id> &ids) const;
 
-  private:
+    /// Recomputes M, K, areas, normals and gradients from the current vertex
+    /// positions (same connectivity), on all cores.
     void assemble();
 
+  private:
     const SurfaceMesh                         *surface;
     dealii::Triangulation<2, 3>                tria;
     dealii::FE_SimplexP<2, 3>                  fe;
