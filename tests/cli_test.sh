@@ -59,7 +59,7 @@ done
 scene "$work/bad_value.prm" "subsection Physics
   set Density = heavy
 end"
-expect_error "malformed value" 1 "bad_value.prm" "$work/bad_value.prm"
+expect_error "malformed value names file:line" 1 "bad_value.prm:9:" "$work/bad_value.prm"
 expect_error "malformed value names the entry" 1 "Density" "$work/bad_value.prm"
 
 scene "$work/unknown.prm" "subsection Physics

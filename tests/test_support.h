@@ -58,24 +58,25 @@ namespace lamella::testing
                                                const std::string &h_name,
                                                const std::vector<double> &h,
                                                const std::vector<double> &error,
-                                               const std::map<std::string, std::vector<double>> &extra = {})
+                                               const std::map<std::string, std::vector<double>> &extra = {},
+                                               const std::string &value_name = "error")
   {
     dealii::ConvergenceTable table;
     for (unsigned int k = 0; k < h.size(); ++k)
       {
         table.add_value(h_name, h[k]);
-        table.add_value("error", error[k]);
+        table.add_value(value_name, error[k]);
         for (const auto &[name, values] : extra)
           table.add_value(name, values[k]);
       }
-    table.set_scientific("error", true);
+    table.set_scientific(value_name, true);
     // Against a reference column this is log(e_old/e_new)/log(r_new/r_old).
-    table.evaluate_convergence_rates("error", h_name, dealii::ConvergenceTable::reduction_rate_log2, 1);
+    table.evaluate_convergence_rates(value_name, h_name, dealii::ConvergenceTable::reduction_rate_log2, 1);
     std::cout << "\n" << title << "\n";
     table.write_text(std::cout);
     const auto p = orders(h, error);
     std::ofstream out(results_file(csv));
-    out << h_name << ",error,order";
+    out << h_name << "," << value_name << ",order";
     for (const auto &[name, values] : extra)
       out << "," << name;
     out << "\n";

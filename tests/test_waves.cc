@@ -180,7 +180,7 @@ namespace
     // The limit scales with the mesh size: order 1 in 1/h.
     const auto p = convergence_table("Largest stable explicit time step [s] (square film, lumped mass)",
                                      "waves_stability.csv", "cells_per_side", n, measured,
-                                     {{"predicted", predicted}});
+                                     {{"predicted", predicted}}, "dt_max");
     check("stability limit ~ h (order of dt_max in 1/h)", std::abs(p.back() - 1) < 0.1, p.back(), "1 +- 0.1");
 
     // Beyond the limit a run refuses to start, or (check off) is stopped

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <regex>
 #include <sstream>
 
 namespace lamella
@@ -57,7 +58,9 @@ namespace lamella
       }
     catch (const dealii::ExceptionBase &exc)
       {
-        throw InputError(one_line(exc));
+        // deal.II says "Line <9> of file <a.prm>: ..."; say "a.prm:9: ...".
+        static const std::regex where("^Line <([0-9]+)> of file <([^>]*)>: ");
+        throw InputError(std::regex_replace(one_line(exc), where, "$2:$1: "));
       }
 
     for (const auto &text : overrides)

@@ -1,0 +1,56 @@
+# Draws doc/*.png from the CSV tables in doc/data (written by the test
+# programs and the benchmark). Run from the repository root: tools/run plots
+set datafile separator ","
+set terminal pngcairo size 900,600 font "DejaVu Sans,11"
+set logscale xy
+set grid
+set key top right
+
+set output "doc/convergence_space.png"
+set title "Thickness waves: RMS error after half a period against mesh resolution"
+set xlabel "cells per side (square) / icosahedron edge subdivisions (sphere)"
+set ylabel "RMS error [nm] (amplitude 20-60 nm)"
+plot "doc/data/waves_square_space.csv" every ::1 using 1:2 with linespoints lw 2 title "square, no-flux wires", \
+     "doc/data/waves_square_fixed_space.csv" every ::1 using 1:2 with linespoints lw 2 title "square, fixed-thickness wires", \
+     "doc/data/waves_sphere_space.csv" every ::1 using 1:2 with linespoints lw 2 title "sphere, l=2 + l=3", \
+     60*x**-2 with lines dt 2 lc "gray" title "order 2"
+
+set output "doc/convergence_time.png"
+set title "Thickness waves: temporal convergence (square 16x16, t = 0.64 s, lumped mass)"
+set xlabel "time steps"
+set ylabel "RMS difference to a fine-step reference [nm]"
+plot "doc/data/waves_time_symplectic_euler.csv" every ::1 using 1:2 with linespoints lw 2 title "symplectic Euler (paper, explicit)", \
+     "doc/data/waves_time_crank_nicolson.csv" every ::1 using 1:2 with linespoints lw 2 title "Crank-Nicolson (implicit)", \
+     7*x**-1 with lines dt 2 lc "gray" title "order 1", \
+     2.3*x**-2 with lines dt 3 lc "gray" title "order 2"
+
+set output "doc/stability.png"
+set title "Largest stable time step of the explicit wave step (square film, c = 3.16 cm/s)"
+set xlabel "mesh size h [m]"
+set ylabel "dt_{max} [s]"
+set key top left
+plot "doc/data/waves_stability.csv" every ::1 using (0.1/$1):2 with points pt 7 ps 1.5 title "measured (bisection on runs)", \
+     "doc/data/waves_stability.csv" every ::1 using (0.1/$1):4 with lines lw 2 title "2 / (c sqrt(lambda_{max}(M^{-1}K)))"
+set key top right
+
+set output "doc/curvature.png"
+set title "Weak Laplace-Beltrami of the coordinates against the mean-curvature normal (icosphere)"
+set xlabel "icosahedron edge subdivisions"
+set ylabel "relative error"
+plot "doc/data/curvature_sphere_consistent.csv" every ::1 using 1:2 with linespoints lw 2 title "L2, consistent mass", \
+     "doc/data/curvature_sphere_lumped.csv" every ::1 using 1:2 with linespoints lw 2 title "L2, lumped mass", \
+     "doc/data/curvature_sphere_weak.csv" every ::1 using 1:2 with linespoints lw 2 title "weak residual, H^{-1}", \
+     0.2*x**-1 with lines dt 2 lc "gray" title "order 1", \
+     0.01*x**-2 with lines dt 3 lc "gray" title "order 2"
+
+set output "doc/scaling.png"
+set title "Cost against mesh size (icospheres, 2 cores, Release)"
+set xlabel "vertices"
+set ylabel "wall time [ms]"
+set key top left
+plot "doc/data/wave_benchmark.csv" every ::1 using 1:5 with linespoints lw 2 title "assembly of M, K, G", \
+     "doc/data/wave_benchmark.csv" every ::1 using 1:6 with linespoints lw 2 title "explicit wave step", \
+     "doc/data/wave_benchmark.csv" every ::1 using 1:8 with linespoints lw 2 title "Crank-Nicolson step, UMFPACK", \
+     "doc/data/wave_benchmark.csv" every ::1 using 1:10 with linespoints lw 2 title "Crank-Nicolson step, CG + AMG", \
+     "doc/data/wave_benchmark.csv" every ::1 using 1:7 with linespoints lw 1 dt 2 title "UMFPACK factorisation (once)", \
+     1e-5*x with lines dt 3 lc "gray" title "linear"
