@@ -14,8 +14,13 @@ endif()
 file(GLOB_RECURSE LAMELLA_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/source/*.cc)
 list(FILTER LAMELLA_SOURCES EXCLUDE REGEX "source/app/main\\.cc$")
+# Images: Embree casts the rays, libpng writes them.
+find_package(embree 3 REQUIRED)
+find_package(PNG REQUIRED)
+
 add_library(lamella_core SHARED ${LAMELLA_SOURCES})
 target_include_directories(lamella_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(lamella_core embree PNG::PNG)
 deal_ii_setup_target(lamella_core)
 
 # The same library against deal.II's debug build (assertions on), for the
@@ -24,6 +29,7 @@ option(LAMELLA_DEBUG_TESTS "Also build the FE unit tests against deal.II's debug
 if(LAMELLA_DEBUG_TESTS)
   add_library(lamella_core_debug SHARED ${LAMELLA_SOURCES})
   target_include_directories(lamella_core_debug PUBLIC ${CMAKE_SOURCE_DIR}/include)
+  target_link_libraries(lamella_core_debug embree PNG::PNG)
   deal_ii_setup_target(lamella_core_debug DEBUG)
 endif()
 
@@ -31,9 +37,15 @@ add_executable(lamella source/app/main.cc)
 target_link_libraries(lamella lamella_core)
 deal_ii_setup_target(lamella)
 
-add_executable(lamella-benchmark benchmarks/wave_benchmark.cc)
-target_link_libraries(lamella-benchmark lamella_core)
-deal_ii_setup_target(lamella-benchmark)
+# Benchmarks: separate programs, not tests.
+foreach(bench wave_benchmark:lamella-benchmark flow_benchmark:lamella-flow-benchmark)
+  string(REPLACE ":" ";" pair ${bench})
+  list(GET pair 0 source)
+  list(GET pair 1 target)
+  add_executable(${target} benchmarks/${source}.cc)
+  target_link_libraries(${target} lamella_core)
+  deal_ii_setup_target(${target})
+endforeach()
 
 enable_testing()
 add_subdirectory(tests)

@@ -129,7 +129,7 @@ done
   || fail "pvd does not list 3 steps"
 grep -q '"status": "completed"' "$work/run/summary.json" && pass "summary.json: completed" || fail "summary status"
 grep -q '"thickness waves"' "$work/run/summary.json" && pass "summary.json: stage timing" || fail "summary timing"
-[ "$(head -1 "$work/run/diagnostics.csv")" = "step,time,mass_kg,relative_mass_drift,min_thickness_nm,max_thickness_nm,wave_energy,l2_error_nm" ] \
+[ "$(head -1 "$work/run/diagnostics.csv")" = "step,time,mass_kg,relative_mass_drift,min_thickness_nm,max_thickness_nm,wave_energy,max_speed,l2_error_nm" ] \
   && pass "diagnostics.csv header" || fail "diagnostics.csv header"
 
 expect_error "explicit dt above the stability limit" 1 "exceeds the stability limit" \

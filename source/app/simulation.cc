@@ -5,7 +5,9 @@
 #include <lamella/io/output.h>
 #include <lamella/io/progress.h>
 #include <lamella/mesh/mesh_source.h>
+#include <lamella/advection/advection_settings.h>
 #include <lamella/fem/linear_solver.h>
+#include <lamella/physics/film_forces.h>
 
 #include <chrono>
 #include <cmath>
@@ -53,7 +55,8 @@ namespace lamella
         << ", \"relative_mass_drift\": " << json_number(r.mass_drift)
         << ", \"min_thickness_nm\": " << json_number(r.min_thickness_nm)
         << ", \"max_thickness_nm\": " << json_number(r.max_thickness_nm)
-        << ", \"wave_energy\": " << json_number(r.wave_energy) << ", \"l2_error_nm\": "
+        << ", \"wave_energy\": " << json_number(r.wave_energy)
+        << ", \"max_speed\": " << json_number(r.max_speed) << ", \"l2_error_nm\": "
         << (r.l2_error_nm >= 0 ? json_number(r.l2_error_nm) : "null") << "}";
       return s.str();
     }
@@ -102,6 +105,10 @@ namespace lamella
                       "Initial thickness [nm] as a muParser expression of x, y, z [m].");
     prm.declare_entry("Thickness rate", "0", Patterns::Anything(),
                       "Initial dh/dt [nm/s], expression of x, y, z.");
+    prm.declare_entry("Velocity", "0; 0; 0", Patterns::Anything(),
+                      "Initial tangential velocity [m/s]: three expressions of x, y, z "
+                      "separated by ';', evaluated at triangle centroids and projected "
+                      "onto each triangle's plane.");
     prm.leave_subsection();
 
     prm.enter_subsection("Analytic solution");
@@ -128,6 +135,7 @@ namespace lamella
     prm.leave_subsection();
 
     LinearSolverSettings::declare_parameters(prm);
+    AdvectionSettings::declare_parameters(prm);
     Registry<Stage>::declare_all(prm);
   }
 
@@ -211,6 +219,10 @@ namespace lamella
             prm.fail("Thickness", where.str());
           }
       initial_max_thickness = film.thickness.linfty_norm();
+      film.velocity.assign(film.fem->n_cells(), Tangent());
+      if (!is_zero_expression(prm.get("Velocity")))
+        interpolate_tangent_field(*film.fem, *parse_expression(prm, "Velocity", constants, 3),
+                                  film.velocity);
     }
     {
       Subsection s(prm, "Analytic solution");
@@ -225,17 +237,28 @@ namespace lamella
     // Blow-up detector: non-finite values, or thickness 100x beyond where
     // it started (no film physics does that within a step).
     const double bound = 100 * initial_max_thickness;
+    for (unsigned int t = 0; t < film.velocity.size(); ++t)
+      if (!std::isfinite(film.velocity[t].norm_square()))
+        {
+          std::ostringstream msg;
+          msg << "step " << film.step + 1 << " (t = " << film.time << " -> " << film.time + dt
+              << " s), stage '" << stage << "': the velocity became non-finite in triangle " << t;
+          throw NumericalBreakdown(msg.str());
+        }
     for (unsigned int i = 0; i < film.thickness.size(); ++i)
       {
         const double h = film.thickness[i];
-        if (std::isfinite(h) && std::abs(h) <= bound && std::isfinite(film.thickness_rate[i]))
+        if (std::isfinite(h) && h >= 0 && h <= bound && std::isfinite(film.thickness_rate[i]))
           continue;
         std::ostringstream msg;
         const auto &x = film.mesh.vertices[i];
         msg << "step " << film.step + 1 << " (t = " << film.time << " -> " << film.time + dt
             << " s), stage '" << stage
-            << "': " << (std::isfinite(h) ? "thickness left its physical range"
-                                          : "thickness became non-finite")
+            << "': "
+            << (!std::isfinite(h) ? "thickness became non-finite"
+                : h < 0           ? "thickness became negative (the film would rupture; "
+                                    "bursting is not modelled yet)"
+                                  : "thickness left its physical range")
             << " (h = " << 1e9 * h << " nm at vertex " << i << ", (" << x[0] << ", "
             << x[1] << ", " << x[2] << "); initial max " << 1e9 * initial_max_thickness
             << " nm)";
@@ -329,6 +352,10 @@ namespace lamella
     for (const auto &[section, seconds] :
          timer.get_summary_data(dealii::TimerOutput::total_wall_time))
       summary.ms_per_step[section] = summary.steps ? 1e3 * seconds / summary.steps : 0;
+    for (unsigned int k = 0; k < stages.size(); ++k)
+      for (const auto &[part, seconds] : stages[k]->part_timings())
+        summary.ms_per_step[stage_names[k] + ": " + part] =
+          summary.steps ? 1e3 * seconds / summary.steps : 0;
     if (writes)
       write_summary(summary);
     if (summary.status != "completed")

@@ -1,4 +1,5 @@
 #include <deal.II/base/utilities.h>
+#include <deal.II/lac/vector.h>
 
 #include <lamella/base/errors.h>
 #include <lamella/base/parameters.h>
@@ -208,11 +209,23 @@ namespace lamella
     return constants;
   }
 
+  bool is_zero_expression(const std::string &text)
+  {
+    for (const auto &part : dealii::Utilities::split_string_list(text, ';'))
+      if (part != "0")
+        return false;
+    return true;
+  }
+
   std::unique_ptr<dealii::FunctionParser<3>>
   parse_expression(Parameters &p, const std::string &entry,
-                   const std::map<std::string, double> &constants)
+                   const std::map<std::string, double> &constants,
+                   unsigned int n_components)
   {
-    auto f = std::make_unique<dealii::FunctionParser<3>>(1);
+    if (dealii::Utilities::split_string_list(p.get(entry), ';').size() != n_components)
+      p.fail(entry, "expected " + std::to_string(n_components) +
+                      " expression(s) separated by ';'");
+    auto f = std::make_unique<dealii::FunctionParser<3>>(n_components);
     std::map<std::string, double> all = constants;
     all.emplace("pi", dealii::numbers::PI);
     // deal.II echoes muParser's complaint to std::cerr over several lines;
@@ -227,7 +240,8 @@ namespace lamella
       {
         f->initialize("x,y,z,t", p.get(entry), all, /*time_dependent=*/true);
         // muParser reports unknown names only on first evaluation.
-        f->value(dealii::Point<3>());
+        dealii::Vector<double> probe(n_components);
+        f->vector_value(dealii::Point<3>(), probe);
       }
     catch (const dealii::ExceptionBase &exc)
       {

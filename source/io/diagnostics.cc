@@ -1,4 +1,5 @@
 #include <lamella/io/diagnostics.h>
+#include <lamella/physics/film_forces.h>
 #include <lamella/physics/thickness_waves.h>
 
 #include <algorithm>
@@ -7,29 +8,12 @@
 
 namespace lamella
 {
-  namespace
-  {
-    std::vector<double> component_masses(const FilmState &state,
-                                          const std::vector<unsigned int> &component,
-                                          unsigned int n)
-    {
-      std::vector<double> mass(n, 0.);
-      const Vector       &area = state.fem->lumped_mass();
-      for (unsigned int i = 0; i < state.thickness.size(); ++i)
-        mass[component[i]] += state.material.density * area[i] * state.thickness[i];
-      return mass;
-    }
-  } // namespace
 
   Diagnostics::Diagnostics(const FilmState &initial)
   {
-    unsigned int n = 0;
-    const auto   per_triangle = triangle_components(initial.mesh, n);
-    vertex_component.assign(initial.mesh.n_vertices(), 0);
-    for (unsigned int t = 0; t < initial.mesh.n_triangles(); ++t)
-      for (const unsigned int v : initial.mesh.triangles[t])
-        vertex_component[v] = per_triangle[t];
-    initial_mass = component_masses(initial, vertex_component, n);
+    unsigned int n   = 0;
+    vertex_component = vertex_components(initial.mesh, n);
+    initial_mass     = component_masses(initial, vertex_component, n);
   }
 
   DiagnosticsRow Diagnostics::measure(const FilmState &state, dealii::Function<3> *exact) const
@@ -49,6 +33,8 @@ namespace lamella
     row.max_thickness_nm = 1e9 * *range.second;
     row.wave_energy = wave_energy(*state.fem, state.material.wave_speed_squared(),
                                   state.thickness, state.thickness_rate);
+    for (const auto &u : state.velocity)
+      row.max_speed = std::max(row.max_speed, u.norm());
     if (exact)
       {
         exact->set_time(state.time);
@@ -62,7 +48,7 @@ namespace lamella
   {
     csv.open(file_name);
     csv << "step,time,mass_kg,relative_mass_drift,min_thickness_nm,max_thickness_nm,"
-           "wave_energy,l2_error_nm\n";
+           "wave_energy,max_speed,l2_error_nm\n";
   }
 
   void Diagnostics::append(const DiagnosticsRow &r)
@@ -71,7 +57,7 @@ namespace lamella
       return;
     csv << r.step << ',' << std::setprecision(12) << r.time << ',' << r.mass << ','
         << r.mass_drift << ',' << r.min_thickness_nm << ',' << r.max_thickness_nm << ','
-        << r.wave_energy << ',';
+        << r.wave_energy << ',' << r.max_speed << ',';
     if (r.l2_error_nm >= 0)
       csv << r.l2_error_nm;
     csv << '\n';

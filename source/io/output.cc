@@ -1,8 +1,10 @@
 #include <deal.II/base/mpi.h>
+#include <deal.II/fe/fe_simplex_p.h>
 #include <deal.II/numerics/data_out.h>
 
 #include <lamella/io/output.h>
 
+#include <array>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -14,6 +16,28 @@ namespace lamella
     : directory(directory), base(base_name), vtu(vtu), hdf5(hdf5)
   {}
 
+  void FieldWriter::fill_colour(const FilmState &state)
+  {
+    // A 3-component P1 field on its own DoFHandler, so DataOut writes it as
+    // one vector per vertex.
+    if (!colour_dofs)
+      {
+        colour_table = std::make_unique<render::InterferenceColourTable>(3e-6, 3001, 1);
+        colour_fe    = std::make_unique<dealii::FESystem<2, 3>>(dealii::FE_SimplexP<2, 3>(1), 3);
+        colour_dofs  = std::make_unique<dealii::DoFHandler<2, 3>>(state.fem->triangulation());
+        colour_dofs->distribute_dofs(*colour_fe);
+        colour.reinit(colour_dofs->n_dofs());
+      }
+    for (const auto &cell : colour_dofs->active_cell_iterators())
+      for (unsigned int k = 0; k < 3; ++k)
+        {
+          const auto rgb = (*colour_table)(state.thickness[cell->vertex_index(k)]);
+          colour[cell->vertex_dof_index(k, 0)] = rgb.r;
+          colour[cell->vertex_dof_index(k, 1)] = rgb.g;
+          colour[cell->vertex_dof_index(k, 2)] = rgb.b;
+        }
+  }
+
   void FieldWriter::write(const FilmState &state, const std::vector<ExtraField> &extra)
   {
     const SurfaceFEM &fem = *state.fem;
@@ -22,14 +46,35 @@ namespace lamella
     rate_nm *= 1e9;
 
     dealii::DataOut<2, 3> out;
-    out.attach_dof_handler(fem.dof_handler());
-    out.add_data_vector(thickness_nm, "thickness_nm");
-    out.add_data_vector(rate_nm, "thickness_rate_nm_per_s");
+    out.add_data_vector(fem.dof_handler(), thickness_nm, "thickness_nm");
+    out.add_data_vector(fem.dof_handler(), rate_nm, "thickness_rate_nm_per_s");
+    // P0 velocity as cell data: components and speed.
+    std::array<Vector, 4> velocity;
+    if (state.velocity.size() == fem.n_cells())
+      {
+        const char *names[] = {"velocity_x", "velocity_y", "velocity_z", "speed"};
+        for (unsigned int d = 0; d < 4; ++d)
+          velocity[d].reinit(fem.n_cells());
+        for (unsigned int t = 0; t < fem.n_cells(); ++t)
+          {
+            for (unsigned int d = 0; d < 3; ++d)
+              velocity[d][t] = state.velocity[t][d];
+            velocity[3][t] = state.velocity[t].norm();
+          }
+        for (unsigned int d = 0; d < 4; ++d)
+          out.add_data_vector(fem.dof_handler(), velocity[d], names[d]);
+      }
+    fill_colour(state);
+    out.add_data_vector(*colour_dofs, colour, std::vector<std::string>(3, "colour"),
+                        std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
+                          3, dealii::DataComponentInterpretation::component_is_part_of_vector));
+    if (state.pressure.size() == fem.n_dofs())
+      out.add_data_vector(fem.dof_handler(), state.pressure, "integrated_pressure");
     std::vector<Vector> scaled(extra.size());
     for (unsigned int k = 0; k < extra.size(); ++k)
       {
         scaled[k] = *extra[k].values;
-        out.add_data_vector(scaled[k], extra[k].name);
+        out.add_data_vector(fem.dof_handler(), scaled[k], extra[k].name);
       }
     out.build_patches(fem.mapping());
     dealii::DataOutBase::VtkFlags flags;

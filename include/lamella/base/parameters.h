@@ -72,8 +72,14 @@ namespace lamella
   std::map<std::string, double> parse_constants(Parameters &p, const std::string &entry);
 
   /// A muParser expression of x, y, z (m) and t (s) from entry @p entry of
-  /// the current section; errors name the entry. Scalar.
+  /// the current section (components separated by ';'); errors name the
+  /// entry.
   std::unique_ptr<dealii::FunctionParser<3>>
   parse_expression(Parameters &p, const std::string &entry,
-                   const std::map<std::string, double> &constants);
+                   const std::map<std::string, double> &constants,
+                   unsigned int n_components = 1);
+
+  /// True if every ';'-separated component of the entry is the literal 0
+  /// (lets a stage skip evaluating a field that is identically zero).
+  bool is_zero_expression(const std::string &text);
 } // namespace lamella

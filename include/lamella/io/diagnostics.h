@@ -19,6 +19,7 @@ namespace lamella
     double       mass_drift = 0;  ///< max over components |m - m0| / m0
     double       min_thickness_nm = 0, max_thickness_nm = 0;
     double       wave_energy = 0; ///< 1/2 (h'^T M h' + c^2 h^T K h) [m^4/s^2]
+    double       max_speed = 0;    ///< max |u| over triangles [m/s]
     double       l2_error_nm = -1; ///< RMS of h - h_exact over the surface; -1: none
   };
 

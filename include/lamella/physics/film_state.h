@@ -25,8 +25,10 @@ namespace lamella
     std::unique_ptr<SurfaceFEM> fem;
     FilmMaterial                material;
 
-    Vector       thickness;      ///< h [m], P1
-    Vector       thickness_rate; ///< dh/dt [m/s], P1 (wave equation, split scheme)
+    Vector               thickness;      ///< h [m], P1
+    Vector               thickness_rate; ///< dh/dt [m/s], P1 (wave equation, split scheme)
+    std::vector<Tangent> velocity;       ///< tangential velocity u [m/s], P0, in each triangle's plane
+    Vector               pressure;       ///< integrated pressure P [Pa m], P1 (split scheme)
     double       time = 0;
     unsigned int step = 0;
   };

@@ -6,6 +6,7 @@
 #include <lamella/base/registry.h>
 #include <lamella/physics/film_state.h>
 
+#include <map>
 #include <string>
 
 namespace lamella
@@ -23,5 +24,8 @@ namespace lamella
     virtual void advance(FilmState &state, double dt) = 0;
     /// A sentence that helps explain a blow-up (e.g. a stability limit).
     virtual std::string diagnose(double /*dt*/) const { return ""; }
+    /// Wall seconds spent in the stage's parts so far (for the per-stage
+    /// breakdown in summary.json); empty if it has none.
+    virtual std::map<std::string, double> part_timings() const { return {}; }
   };
 } // namespace lamella

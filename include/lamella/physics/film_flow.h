@@ -1,0 +1,69 @@
+#pragma once
+
+#include <deal.II/base/function_parser.h>
+
+#include <lamella/advection/advection_settings.h>
+#include <lamella/advection/semi_lagrangian.h>
+#include <lamella/fem/linear_solver.h>
+#include <lamella/physics/film_forces.h>
+#include <lamella/physics/stage.h>
+
+#include <memory>
+
+namespace lamella
+{
+  /// What every flow scheme shares, built once per mesh by the stage.
+  struct FlowContext
+  {
+    const SurfaceFEM                         *fem = nullptr;
+    std::unique_ptr<WireCondition>            wires;
+    std::unique_ptr<SemiLagrangianAdvection>  advection; ///< null: no advection
+    LinearSolverSettings                      solver;
+    bool                                      lumped_mass = true;
+    bool                                      check_stability = true;
+    /// Linear drag rate gamma [1/s], applied implicitly with the pressure
+    /// correction, u+ = (u~ - dt grad(P)/(rho h)) / (1 + gamma dt), so the
+    /// discrete equilibrium does not depend on dt.
+    double                                    damping = 0;
+    /// Floor of h_T where the schemes divide by it [m].
+    double                                    thickness_floor = 1e-9;
+  };
+
+  /// A thickness/flow scheme (MODEL.md section 3). Given the advected,
+  /// forced velocity u~ (state.velocity on entry), it updates h (and h',
+  /// P) and the final velocity.
+  class FlowScheme
+  {
+  public:
+    virtual ~FlowScheme() = default;
+    static void declare_parameters(dealii::ParameterHandler &) {}
+    virtual void parse_parameters(Parameters &) {}
+    virtual void initialize(FilmState &state, double dt, FlowContext &context) = 0;
+    virtual void advance(FilmState &state, double dt, FlowContext &context) = 0;
+    virtual double stability_limit() const;
+  };
+
+  /// The "film flow" stage: P0 tangential velocity with body forces and
+  /// damping, semi-Lagrangian/BFECC advection, no flow through wires, and
+  /// one of the registered schemes ("coupled", "split").
+  class FilmFlow : public Stage
+  {
+  public:
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void        parse_parameters(Parameters &prm) override;
+    void        initialize(FilmState &state, double dt) override;
+    void        advance(FilmState &state, double dt) override;
+    std::string diagnose(double dt) const override;
+    std::map<std::string, double> part_timings() const override { return seconds; }
+
+  private:
+    std::map<std::string, double>              seconds;
+    std::string                                scheme_name;
+    std::unique_ptr<FlowScheme>                scheme;
+    FlowContext                                context;
+    AdvectionSettings                          advection;
+    bool                                       strong_wires = false;
+    dealii::Tensor<1, 3>                       gravity;
+    std::unique_ptr<dealii::FunctionParser<3>> force;
+  };
+} // namespace lamella

@@ -1,0 +1,391 @@
+// Paths over a static triangle surface: adjacency, per-triangle frames,
+// walking by unfolding each neighbour into the current plane, and the
+// parallel transport the unfoldings compose to.
+
+#include <deal.II/base/exceptions.h>
+
+#include <lamella/advection/semi_lagrangian.h>
+#include <lamella/base/errors.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace lamella
+{
+  namespace
+  {
+    struct HalfEdge
+    {
+      unsigned int  lo, hi, triangle;
+      unsigned char k;
+    };
+
+    unsigned char local_index(const std::array<unsigned int, 3> &v, unsigned int vertex)
+    {
+      return v[0] == vertex ? 0 : (v[1] == vertex ? 1 : 2);
+    }
+
+    /// Transport = M * Transport, both row-major 2x2.
+    inline void multiply_from_left(const SurfaceTracer::Transport &M, SurfaceTracer::Transport &Q)
+    {
+      const double q0 = Q[0], q1 = Q[1], q2 = Q[2], q3 = Q[3];
+      Q[0] = M[0] * q0 + M[1] * q2;
+      Q[1] = M[0] * q1 + M[1] * q3;
+      Q[2] = M[2] * q0 + M[3] * q2;
+      Q[3] = M[2] * q1 + M[3] * q3;
+    }
+
+    /// Barycentric coordinates clamped to >= 0 and renormalised.
+    inline void clamp_barycentric(std::array<double, 3> &l)
+    {
+      double sum = 0;
+      for (double &x : l)
+        {
+          x = x > 0 ? x : 0;
+          sum += x;
+        }
+      if (sum > 0)
+        for (double &x : l)
+          x /= sum;
+      else
+        l = {{1. / 3, 1. / 3, 1. / 3}};
+    }
+  } // namespace
+
+  SurfaceTracer::SurfaceTracer(const SurfaceMesh &m, unsigned int max_crossings)
+    : mesh(&m), cap(max_crossings)
+  {
+    const unsigned int nt = m.n_triangles(), nv = m.n_vertices();
+    triangles.resize(nt);
+    std::vector<double> area(nt);
+
+    for (unsigned int t = 0; t < nt; ++t)
+      {
+        Triangle &T = triangles[t];
+        T.v         = m.triangles[t];
+        for (const unsigned int v : T.v)
+          if (v >= nv)
+            throw InputError("SurfaceTracer: triangle " + std::to_string(t) +
+                             " has a vertex index out of range");
+        const dealii::Point<3> &p0 = m.vertices[T.v[0]], &p1 = m.vertices[T.v[1]],
+                               &p2 = m.vertices[T.v[2]];
+        const Tangent e1 = p1 - p0, e2 = p2 - p0;
+        const Tangent cross = dealii::cross_product_3d(e1, e2);
+        const double  twice_area = cross.norm();
+        if (!(twice_area > 0 && std::isfinite(twice_area) && e1.norm() > 0))
+          throw InputError("SurfaceTracer: triangle " + std::to_string(t) + " is degenerate");
+        const Tangent n = cross / twice_area;
+        const Tangent a = e1 / e1.norm();
+        const Tangent b = dealii::cross_product_3d(n, a);
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            T.a[d] = a[d];
+            T.b[d] = b[d];
+          }
+        // Vertices in the frame: q0 = 0, q1 on the a axis, q2 above it.
+        const double q[3][2] = {{0, 0}, {e1.norm(), 0}, {e2 * a, e2 * b}};
+        const double twice_area_2d = q[1][0] * q[2][1];
+        for (unsigned int k = 0; k < 3; ++k)
+          {
+            // grad lambda_k = perp(q_{k+2} - q_{k+1}) / 2A, perp(x, y) = (-y, x).
+            const double dx = q[(k + 2) % 3][0] - q[(k + 1) % 3][0];
+            const double dy = q[(k + 2) % 3][1] - q[(k + 1) % 3][1];
+            T.g[k][0]           = -dy / twice_area_2d;
+            T.g[k][1]           = dx / twice_area_2d;
+            T.g_inverse_norm[k] = twice_area_2d / std::sqrt(dx * dx + dy * dy);
+          }
+        area[t] = 0.5 * twice_area;
+      }
+
+    // Adjacency: the half-edges sorted by their end vertices; an edge with
+    // exactly two triangles that is not a wire joins them.
+    std::vector<HalfEdge> halves;
+    halves.reserve(3 * nt);
+    for (unsigned int t = 0; t < nt; ++t)
+      for (unsigned char k = 0; k < 3; ++k)
+        {
+          const unsigned int u = triangles[t].v[(k + 1) % 3], w = triangles[t].v[(k + 2) % 3];
+          halves.push_back({std::min(u, w), std::max(u, w), t, k});
+        }
+    const auto by_edge = [](const HalfEdge &x, const HalfEdge &y) {
+      return x.lo < y.lo || (x.lo == y.lo && (x.hi < y.hi || (x.hi == y.hi && x.triangle < y.triangle)));
+    };
+    std::sort(halves.begin(), halves.end(), by_edge);
+    std::vector<std::pair<unsigned int, unsigned int>> wires;
+    for (const auto &w : m.wire_edges)
+      wires.emplace_back(std::min(w.vertices[0], w.vertices[1]), std::max(w.vertices[0], w.vertices[1]));
+    std::sort(wires.begin(), wires.end());
+
+    for (unsigned int i = 0; i < halves.size();)
+      {
+        unsigned int j = i + 1;
+        while (j < halves.size() && halves[j].lo == halves[i].lo && halves[j].hi == halves[i].hi)
+          ++j;
+        const bool wire =
+          std::binary_search(wires.begin(), wires.end(), std::make_pair(halves[i].lo, halves[i].hi));
+        for (unsigned int h = i; h < j; ++h)
+          {
+            Edge &E     = triangles[halves[h].triangle].edge[halves[h].k];
+            E.neighbour = -1;
+            E.first = E.second = E.opposite = 0;
+            E.rotation                      = identity;
+          }
+        if (j == i + 2 && !wire)
+          for (unsigned int side = 0; side < 2; ++side)
+            {
+              const HalfEdge &me = halves[i + side], &other = halves[i + 1 - side];
+              const Triangle &T = triangles[me.triangle], &U = triangles[other.triangle];
+              Edge           &E = triangles[me.triangle].edge[me.k];
+              const unsigned int v1 = T.v[(me.k + 1) % 3], v2 = T.v[(me.k + 2) % 3];
+              E.neighbour = other.triangle;
+              E.first     = local_index(U.v, v1);
+              E.second    = local_index(U.v, v2);
+              E.opposite  = other.k;
+
+              // Unfolding: the edge direction e stays, this triangle's
+              // outward edge normal goes to the neighbour's inward one.
+              Tangent e = m.vertices[v2] - m.vertices[v1];
+              e /= e.norm();
+              double etx, ety, eux, euy;
+              to_frame(me.triangle, e, etx, ety);
+              to_frame(other.triangle, e, eux, euy);
+              const double nt_ = std::sqrt(etx * etx + ety * ety), nu = std::sqrt(eux * eux + euy * euy);
+              etx /= nt_;
+              ety /= nt_;
+              eux /= nu;
+              euy /= nu;
+              const double mtx = -T.g[me.k][0] * T.g_inverse_norm[me.k];
+              const double mty = -T.g[me.k][1] * T.g_inverse_norm[me.k];
+              const double mux = -U.g[other.k][0] * U.g_inverse_norm[other.k];
+              const double muy = -U.g[other.k][1] * U.g_inverse_norm[other.k];
+              E.rotation = {{eux * etx - mux * mtx, eux * ety - mux * mty,
+                             euy * etx - muy * mtx, euy * ety - muy * mty}};
+            }
+        i = j;
+      }
+
+    // Triangles around each vertex, with area weights.
+    incident_offset.assign(nv + 1, 0);
+    for (const Triangle &T : triangles)
+      for (const unsigned int v : T.v)
+        ++incident_offset[v + 1];
+    for (unsigned int v = 0; v < nv; ++v)
+      incident_offset[v + 1] += incident_offset[v];
+    incident.resize(3 * nt);
+    incident_corner.resize(3 * nt);
+    incident_weight.resize(3 * nt);
+    std::vector<unsigned int> fill(incident_offset.begin(), incident_offset.end() - 1);
+    for (unsigned int t = 0; t < nt; ++t)
+      for (unsigned char k = 0; k < 3; ++k)
+        {
+          const unsigned int v = triangles[t].v[k];
+          incident[fill[v]]        = t;
+          incident_corner[fill[v]] = k;
+          incident_weight[fill[v]] = area[t];
+          ++fill[v];
+        }
+    // Weights: area weights A_t, corrected to A_t (1 + theta lambda . d_t)
+    // with d_t the centroid's offset from the vertex in the vertex's
+    // tangent plane and lambda such that sum w_t d_t = 0 (the average is
+    // exact for linear fields); theta <= 1 keeps every weight >= 0, so the
+    // average stays convex (at wires, where exactness would need negative
+    // weights, it is the most nearly exact convex one).
+    std::vector<std::array<double, 2>> d;
+    for (unsigned int v = 0; v < nv; ++v)
+      {
+        const unsigned int begin = incident_offset[v], end = incident_offset[v + 1];
+        if (begin == end)
+          throw InputError("SurfaceTracer: vertex " + std::to_string(v) + " is in no triangle");
+        Tangent normal;
+        for (unsigned int i = begin; i < end; ++i)
+          {
+            const Triangle &T = triangles[incident[i]];
+            normal += incident_weight[i] * dealii::cross_product_3d(Tangent{{T.a[0], T.a[1], T.a[2]}},
+                                                                    Tangent{{T.b[0], T.b[1], T.b[2]}});
+          }
+        normal /= normal.norm();
+        Tangent e1 = std::abs(normal[0]) < 0.6 ? Tangent{{1, 0, 0}} : Tangent{{0, 1, 0}};
+        e1 -= (e1 * normal) * normal;
+        e1 /= e1.norm();
+        const Tangent e2 = dealii::cross_product_3d(normal, e1);
+
+        d.resize(end - begin);
+        double C[3] = {0, 0, 0}, moment[2] = {0, 0}, area_sum = 0, scale = 0;
+        for (unsigned int i = begin; i < end; ++i)
+          {
+            const auto   &tv = triangles[incident[i]].v;
+            const Tangent c  = (m.vertices[tv[0]] + m.vertices[tv[1]] + m.vertices[tv[2]]) / 3. - m.vertices[v];
+            auto         &di = d[i - begin];
+            di               = {{c * e1, c * e2}};
+            const double  A  = incident_weight[i];
+            C[0] += A * di[0] * di[0];
+            C[1] += A * di[0] * di[1];
+            C[2] += A * di[1] * di[1];
+            moment[0] += A * di[0];
+            moment[1] += A * di[1];
+            area_sum += A;
+            scale += A * (di[0] * di[0] + di[1] * di[1]);
+          }
+        const double det = C[0] * C[2] - C[1] * C[1];
+        double       lambda[2] = {0, 0};
+        if (det > 1e-10 * scale * scale)
+          {
+            lambda[0] = -(C[2] * moment[0] - C[1] * moment[1]) / det;
+            lambda[1] = -(-C[1] * moment[0] + C[0] * moment[1]) / det;
+          }
+        double theta = 1;
+        for (const auto &di : d)
+          {
+            const double ld = lambda[0] * di[0] + lambda[1] * di[1];
+            if (ld < 0)
+              theta = std::min(theta, 1 / -ld);
+          }
+        double sum = 0;
+        for (unsigned int i = begin; i < end; ++i)
+          {
+            const auto &di = d[i - begin];
+            incident_weight[i] *= std::max(0., 1 + theta * (lambda[0] * di[0] + lambda[1] * di[1]));
+            sum += incident_weight[i];
+          }
+        if (!(sum > 1e-12 * area_sum))
+          {
+            // Cannot happen for theta <= 1 unless round-off: area weights.
+            sum = 0;
+            for (unsigned int i = begin; i < end; ++i)
+              sum += (incident_weight[i] = area[incident[i]]);
+          }
+        for (unsigned int i = begin; i < end; ++i)
+          incident_weight[i] /= sum;
+      }
+  }
+
+  SurfaceTracer::Walk
+  SurfaceTracer::walk(Location &location, double dx, double dy, Transport &transport) const
+  {
+    Walk result{location.triangle, 0, false, false};
+    if (!(std::isfinite(dx) && std::isfinite(dy)))
+      return result;
+    std::array<double, 3> &l       = location.barycentric;
+    int                    entered = -1;
+    for (;;)
+      {
+        const Triangle &T = triangles[location.triangle];
+        // Rates of the barycentric coordinates along the whole remaining
+        // displacement: lambda(s) = lambda + s r, s in [0, 1].
+        double r[3];
+        for (unsigned int k = 0; k < 3; ++k)
+          r[k] = T.g[k][0] * dx + T.g[k][1] * dy;
+
+        // The first edge the path reaches (lambda_k = 0) before s = 1. Never
+        // back through the edge just entered (the rate there is >= 0 up to
+        // round-off), and not through an edge the path runs along (within
+        // 1e-12 rad: round-off must not stop a path sliding along a wire).
+        // At a vertex two edges can tie at s = 0: the one the path leaves
+        // more steeply wins, then the lower index.
+        const double parallel = -1e-12 * std::sqrt(dx * dx + dy * dy);
+        int          exit     = -1;
+        double       s_exit   = 1;
+        for (int k = 0; k < 3; ++k)
+          if (k != entered && r[k] * T.g_inverse_norm[k] < parallel)
+            {
+              const double s = l[k] / -r[k];
+              if (s < s_exit || (s == s_exit && exit >= 0 && r[k] < r[exit]))
+                {
+                  s_exit = s;
+                  exit   = k;
+                }
+            }
+        if (exit < 0)
+          {
+            for (unsigned int k = 0; k < 3; ++k)
+              l[k] += r[k];
+            clamp_barycentric(l);
+            return result;
+          }
+
+        for (unsigned int k = 0; k < 3; ++k)
+          l[k] += s_exit * r[k];
+        l[exit] = 0;
+        clamp_barycentric(l);
+        const double rest = 1 - s_exit;
+        dx *= rest;
+        dy *= rest;
+
+        const Edge &E = T.edge[exit];
+        if (E.neighbour < 0)
+          {
+            result.wire = true;
+            return result;
+          }
+        if (result.crossings >= cap)
+          {
+            result.capped = true;
+            return result;
+          }
+
+        // Into the neighbour: the point keeps its two edge coordinates, the
+        // displacement and the transport are unfolded about the edge.
+        const std::array<double, 3> old = l;
+        l[E.first]    = old[(exit + 1) % 3];
+        l[E.second]   = old[(exit + 2) % 3];
+        l[E.opposite] = 0;
+        const double x = dx, y = dy;
+        dx = E.rotation[0] * x + E.rotation[1] * y;
+        dy = E.rotation[2] * x + E.rotation[3] * y;
+        multiply_from_left(E.rotation, transport);
+        location.triangle = E.neighbour;
+        entered           = E.opposite;
+        ++result.crossings;
+      }
+  }
+
+  SurfaceTracer::Walk SurfaceTracer::walk_from_vertex(unsigned int v, const Tangent &d,
+                                                      Location &location, Transport &transport) const
+  {
+    // The corner at v whose wedge contains d projected into its plane: both
+    // coordinates of the other two vertices grow along d. Scores are the
+    // rates at which the path leaves the two edges at v (normalised).
+    double       best_score = -std::numeric_limits<double>::infinity();
+    unsigned int best = incident_offset[v];
+    double       best_x = 0, best_y = 0;
+    for (unsigned int i = incident_offset[v]; i < incident_offset[v + 1]; ++i)
+      {
+        const unsigned int t = incident[i];
+        const unsigned int k = incident_corner[i];
+        const Triangle    &T = triangles[t];
+        double             x, y;
+        to_frame(t, d, x, y);
+        const unsigned int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+        const double s1 = (T.g[k1][0] * x + T.g[k1][1] * y) * T.g_inverse_norm[k1];
+        const double s2 = (T.g[k2][0] * x + T.g[k2][1] * y) * T.g_inverse_norm[k2];
+        const double score = std::min(s1, s2);
+        if (score > best_score)
+          {
+            best_score = score;
+            best       = i;
+            best_x     = x;
+            best_y     = y;
+            if (score >= 0)
+              break;
+          }
+      }
+    location.triangle              = incident[best];
+    location.barycentric           = {{0, 0, 0}};
+    location.barycentric[incident_corner[best]] = 1;
+    transport                      = identity;
+    Walk w                         = walk(location, best_x, best_y, transport);
+    w.start_triangle               = incident[best];
+    return w;
+  }
+
+  dealii::Point<3> SurfaceTracer::position(const Location &location) const
+  {
+    const auto      &v = triangles[location.triangle].v;
+    dealii::Point<3> p;
+    for (unsigned int k = 0; k < 3; ++k)
+      p += location.barycentric[k] * mesh->vertices[v[k]];
+    return p;
+  }
+} // namespace lamella

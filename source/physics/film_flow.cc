@@ -1,0 +1,143 @@
+#include <deal.II/base/utilities.h>
+
+#include <lamella/base/errors.h>
+#include <lamella/physics/film_flow.h>
+
+#include <chrono>
+#include <limits>
+#include <sstream>
+
+namespace lamella
+{
+  double FlowScheme::stability_limit() const
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+
+  void FilmFlow::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Film flow");
+    prm.declare_entry("Scheme", "coupled", Patterns::Selection(Registry<FlowScheme>::names()),
+                      "How thickness and flow are coupled (MODEL.md section 3)." +
+                        Registry<FlowScheme>::documentation());
+    prm.declare_entry("Gravity", "0, 0, -9.81", Patterns::List(Patterns::Double(), 3, 3),
+                      "Gravitational acceleration [m/s^2]; its tangential part drives "
+                      "the flow.");
+    prm.declare_entry("Force", "0; 0; 0", Patterns::Anything(),
+                      "Extra body acceleration [m/s^2] as three muParser expressions of "
+                      "x, y, z, t separated by ';' (e.g. wind); its tangential part is "
+                      "used. Constants from Initial conditions/Function constants.");
+    prm.declare_entry("Damping rate", "0", Patterns::Double(0),
+                      "gamma [1/s]: linear drag -gamma u, implicit in the velocity "
+                      "update (viscous/air drag heuristic; 0 = none).");
+    prm.declare_entry("Mass matrix", "lumped", Patterns::Selection("lumped|consistent"),
+                      "Mass matrix of the thickness update: lumped (vertex areas) or "
+                      "consistent P1.");
+    prm.declare_entry("Wire condition", "weak", Patterns::Selection("weak|strong"),
+                      "No flow through a wire. 'weak': the weak divergence has no "
+                      "boundary flux, so no mass crosses a wire (to round-off) and "
+                      "traces stop there; the P0 velocity of wire triangles is left "
+                      "free (the natural condition, second order). 'strong': also "
+                      "remove the velocity component normal to the wire in every wire "
+                      "triangle, as the paper does (section 4.1); this over-constrains "
+                      "one layer of P0 velocities and costs accuracy (measured in "
+                      "doc/flow.md).");
+    prm.declare_entry("Check stability limit", "true", Patterns::Bool(),
+                      "Refuse to start when dt exceeds the estimated stability limit of "
+                      "an explicit scheme (split scheme's wave step).");
+    prm.leave_subsection();
+
+    Registry<FlowScheme>::declare_all(prm);
+  }
+
+  void FilmFlow::parse_parameters(Parameters &prm)
+  {
+    context.solver.parse_parameters(prm);
+    std::map<std::string, double> constants;
+    {
+      Subsection s(prm, "Initial conditions");
+      constants = parse_constants(prm, "Function constants");
+    }
+    {
+      Subsection s(prm, "Film flow");
+      scheme_name = prm.get("Scheme");
+      const auto g = prm.get_list("Gravity");
+      for (unsigned int d = 0; d < 3; ++d)
+        gravity[d] = dealii::Utilities::string_to_double(g[d]);
+      context.damping         = prm.get_double("Damping rate");
+      context.lumped_mass     = prm.get("Mass matrix") == "lumped";
+      context.check_stability = prm.get_bool("Check stability limit");
+      strong_wires            = prm.get("Wire condition") == "strong";
+      if (!is_zero_expression(prm.get("Force")))
+        force = parse_expression(prm, "Force", constants, 3);
+    }
+    advection.parse_parameters(prm);
+    scheme = Registry<FlowScheme>::create(scheme_name);
+    scheme->parse_parameters(prm);
+  }
+
+  void FilmFlow::initialize(FilmState &state, double dt)
+  {
+    context.fem   = state.fem.get();
+    context.wires = std::make_unique<WireCondition>(*state.fem);
+    if (advection.method != "none")
+      context.advection = std::make_unique<SemiLagrangianAdvection>(*state.fem);
+    if (strong_wires)
+      context.wires->apply(state.velocity);
+    scheme->initialize(state, dt, context);
+    if (context.check_stability && dt > scheme->stability_limit())
+      {
+        std::ostringstream msg;
+        msg << "Simulation/Time step = " << dt << " s exceeds the stability limit "
+            << scheme->stability_limit() << " s of the '" << scheme_name
+            << "' scheme's explicit wave step on this mesh; use a smaller step or the "
+               "'coupled' scheme";
+        throw InputError(msg.str());
+      }
+  }
+
+  void FilmFlow::advance(FilmState &state, double dt)
+  {
+    using Clock = std::chrono::steady_clock;
+    auto       start = Clock::now();
+    const auto lap   = [&](const std::string &part) {
+      const auto now = Clock::now();
+      seconds[part] += std::chrono::duration<double>(now - start).count();
+      start = now;
+    };
+    if (context.advection)
+      {
+        context.advection->prepare(state.velocity, dt,
+                                   advection.method == "bfecc" ? AdvectionScheme::bfecc
+                                                               : AdvectionScheme::semi_lagrangian,
+                                   advection.limiter);
+        std::vector<Tangent> advected;
+        context.advection->advect(state.velocity, advected);
+        state.velocity.swap(advected);
+        lap("advection of u");
+      }
+    add_body_forces(*state.fem, gravity, force.get(), state.time, dt, state.velocity);
+    if (strong_wires)
+      context.wires->apply(state.velocity);
+    lap("forces");
+    scheme->advance(state, dt, context);
+    if (strong_wires)
+      context.wires->apply(state.velocity);
+    lap("scheme " + scheme_name);
+  }
+
+  std::string FilmFlow::diagnose(double dt) const
+  {
+    if (!scheme || !(dt > 0.9 * scheme->stability_limit()))
+      return "";
+    std::ostringstream msg;
+    msg << "dt = " << dt << " s is at or above the stability limit ~" << scheme->stability_limit()
+        << " s of the '" << scheme_name << "' scheme";
+    return msg.str();
+  }
+
+  LAMELLA_REGISTER(Stage, FilmFlow, "film flow",
+                   "tangential film flow and thickness transport (eqs. 20, 26, 28), "
+                   "subsections Film flow and Advection.")
+} // namespace lamella

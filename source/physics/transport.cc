@@ -1,0 +1,106 @@
+#include <deal.II/base/function_parser.h>
+
+#include <lamella/advection/advection_settings.h>
+#include <lamella/advection/semi_lagrangian.h>
+#include <lamella/physics/film_forces.h>
+#include <lamella/physics/stage.h>
+
+namespace lamella
+{
+  /// The "transport" stage: the film is carried by a prescribed velocity
+  /// field (a muParser expression of x, y, z, t), with no dynamics of its
+  /// own: h (and h') are advected semi-Lagrangian or with BFECC. For
+  /// kinematic scenes and the solid-body-rotation benchmark.
+  class Transport : public Stage
+  {
+  public:
+    static void declare_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Transport");
+      prm.declare_entry("Velocity", "0; 0; 0", dealii::Patterns::Anything(),
+                        "Prescribed velocity [m/s]: three expressions of x, y, z, t "
+                        "separated by ';', projected onto the surface.");
+      prm.leave_subsection();
+    }
+
+    void parse_parameters(Parameters &prm) override
+    {
+      std::map<std::string, double> constants;
+      {
+        Subsection s(prm, "Initial conditions");
+        constants = parse_constants(prm, "Function constants");
+      }
+      AdvectionSettings settings;
+      settings.parse_parameters(prm);
+      if (settings.method == "none")
+        {
+          Subsection s(prm, "Advection");
+          prm.fail("Method", "the transport stage needs an advection method");
+        }
+      scheme  = settings.method == "bfecc" ? AdvectionScheme::bfecc : AdvectionScheme::semi_lagrangian;
+      limiter = settings.limiter;
+      Subsection s(prm, "Transport");
+      velocity = parse_expression(prm, "Velocity", constants, 3);
+    }
+
+    void initialize(FilmState &state, double) override
+    {
+      advection = std::make_unique<SemiLagrangianAdvection>(*state.fem);
+    }
+
+    void advance(FilmState &state, double dt) override
+    {
+      // Velocity at mid-step: second order in time for time-dependent fields.
+      velocity->set_time(state.time + 0.5 * dt);
+      interpolate_tangent_field(*state.fem, *velocity, state.velocity);
+      advection->prepare(state.velocity, dt, scheme, limiter);
+      advection->advect(state.thickness, advected);
+      state.thickness.swap(advected);
+      advection->advect(state.thickness_rate, advected);
+      state.thickness_rate.swap(advected);
+    }
+
+  private:
+    std::unique_ptr<dealii::FunctionParser<3>> velocity;
+    AdvectionScheme                            scheme  = AdvectionScheme::semi_lagrangian;
+    bool                                       limiter = true;
+    std::unique_ptr<SemiLagrangianAdvection>   advection;
+    Vector                                     advected;
+  };
+
+  /// The "evaporation" stage: h -= e dt at a constant rate (section 3.6),
+  /// never below zero.
+  class Evaporation : public Stage
+  {
+  public:
+    static void declare_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Evaporation");
+      prm.declare_entry("Rate", "0", dealii::Patterns::Double(0),
+                        "Thinning rate [nm/s].");
+      prm.leave_subsection();
+    }
+
+    void parse_parameters(Parameters &prm) override
+    {
+      Subsection s(prm, "Evaporation");
+      rate = 1e-9 * prm.get_double("Rate");
+    }
+
+    void initialize(FilmState &, double) override {}
+
+    void advance(FilmState &state, double dt) override
+    {
+      for (auto &h : state.thickness)
+        h = std::max(0., h - rate * dt);
+    }
+
+  private:
+    double rate = 0;
+  };
+
+  LAMELLA_REGISTER(Stage, Transport, "transport",
+                   "carries h by a prescribed velocity field, subsections Transport and Advection.")
+  LAMELLA_REGISTER(Stage, Evaporation, "evaporation",
+                   "constant-rate thinning, subsection Evaporation.")
+} // namespace lamella

@@ -1,0 +1,527 @@
+#include <deal.II/base/parallel.h>
+#include <deal.II/base/patterns.h>
+#include <deal.II/base/utilities.h>
+
+#include <lamella/base/errors.h>
+#include <lamella/base/parameters.h>
+#include <lamella/mesh/surface_mesh.h>
+#include <lamella/render/film_renderer.h>
+#include <lamella/render/interference_colour.h>
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace lamella::render
+{
+  namespace
+  {
+    using Vector = dealii::Tensor<1, 3>;
+
+    constexpr double       pi        = 3.14159265358979323846;
+    constexpr unsigned int max_pixels = 8192; // per side
+
+    // The interference table in true reflectance: FilmOptics::exposure = 1
+    // makes its linear colour R itself (a white mirror is (1, 1, 1)), so
+    // the clamp to [0, 1] inside the table only removes out-of-gamut
+    // negatives and never clips bright grazing reflections. The table only
+    // hands out sRGB-encoded colour, which decode_srgb() undoes exactly
+    // (both are double precision; nothing is quantised).
+    const InterferenceColourTable &reflectance_table()
+    {
+      static const InterferenceColourTable table = [] {
+        FilmOptics optics;
+        optics.exposure = 1.0;
+        return InterferenceColourTable(3e-6, 3001, 16, optics);
+      }();
+      return table;
+    }
+
+    Vector parse_vector(Parameters &prm, const std::string &entry)
+    {
+      const auto parts = prm.get_list(entry);
+      if (parts.size() != 3)
+        prm.fail(entry, "expected three comma-separated numbers");
+      Vector v;
+      for (unsigned int d = 0; d < 3; ++d)
+        v[d] = dealii::Utilities::string_to_double(parts[d]);
+      return v;
+    }
+
+    bool finite(const Vector &v)
+    {
+      return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+    }
+
+    // Problems of the view geometry, each blamed on one entry.
+    std::string position_problem(const Camera &c)
+    {
+      if (!finite(c.position) || !finite(c.target))
+        return "not a finite point";
+      const double scale = std::max({1e-300, c.position.norm(), c.target.norm()});
+      if ((c.target - c.position).norm() <= 1e-12 * scale)
+        return "the camera target equals the camera position, so there is no view direction";
+      return "";
+    }
+
+    std::string up_problem(const Camera &c)
+    {
+      if (!finite(c.up) || c.up.norm() == 0.0)
+        return "the up vector must be finite and non-zero";
+      const Vector forward = (c.target - c.position) / (c.target - c.position).norm();
+      if (dealii::cross_product_3d(forward, c.up / c.up.norm()).norm() < 1e-6)
+        return "the up vector is parallel to the view direction (camera target - camera position)";
+      return "";
+    }
+
+    std::string fov_problem(const Camera &c)
+    {
+      if (!(c.field_of_view_degrees > 0.0 && c.field_of_view_degrees < 180.0))
+        return "the field of view must be between 0 and 180 degrees (exclusive)";
+      return "";
+    }
+
+    std::string size_problem(unsigned long pixels)
+    {
+      if (pixels == 0 || pixels > max_pixels)
+        return "must be 1 to " + std::to_string(max_pixels) + " pixels";
+      return "";
+    }
+
+    // An orthonormal view frame and the image plane at distance 1.
+    struct View
+    {
+      Vector origin, forward, right, down;
+      double half_width, half_height; // tan of the half angles
+      Vector sky_up;
+
+      explicit View(const Camera &c)
+      {
+        origin  = c.position;
+        forward = (c.target - c.position) / (c.target - c.position).norm();
+        sky_up  = c.up / c.up.norm();
+        right   = dealii::cross_product_3d(forward, sky_up);
+        right /= right.norm();
+        down        = dealii::cross_product_3d(forward, right);
+        half_height = std::tan(0.5 * c.field_of_view_degrees * pi / 180.0);
+        half_width  = half_height * double(c.width) / double(c.height);
+      }
+
+      // Through the centre of pixel (x, y), x to the right, y down.
+      Vector direction(unsigned int x, unsigned int y, unsigned int width, unsigned int height) const
+      {
+        const double u = (2.0 * (x + 0.5) / width - 1.0) * half_width;
+        const double v = (2.0 * (y + 0.5) / height - 1.0) * half_height;
+        const Vector d = forward + u * right + v * down;
+        return d / d.norm();
+      }
+    };
+
+    void embree_error(void *user, RTCError code, const char *message)
+    {
+      auto *first = static_cast<std::string *>(user);
+      if (first->empty())
+        *first = "Embree error " + std::to_string(int(code)) + ": " + (message ? message : "");
+    }
+  } // namespace
+
+  // ---------------------------------------------------------------- colour
+
+  double environment::radiance(const Vector &direction, const Vector &up)
+  {
+    const double s = std::clamp(direction * up, -1.0, 1.0);
+    const double w = 0.5 * (1.0 + s);
+    return ground + (zenith - ground) * w * w;
+  }
+
+  double encode_srgb(double linear)
+  {
+    return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
+  }
+
+  double decode_srgb(double encoded)
+  {
+    return encoded <= 0.04045 ? encoded / 12.92 : std::pow((encoded + 0.055) / 1.055, 2.4);
+  }
+
+  unsigned char srgb_byte(double linear)
+  {
+    // round(255 encode(c)) is the number of byte boundaries
+    // decode((k + 1/2) / 255), k = 0..254, at or below c: a binary search
+    // instead of a pow per channel and pixel.
+    static const std::array<double, 255> boundaries = [] {
+      std::array<double, 255> b;
+      for (unsigned int k = 0; k < 255; ++k)
+        b[k] = decode_srgb((k + 0.5) / 255.0);
+      return b;
+    }();
+    if (!(linear > 0.0)) // also NaN
+      return 0;
+    return static_cast<unsigned char>(
+      std::upper_bound(boundaries.begin(), boundaries.end(), linear) - boundaries.begin());
+  }
+
+  LinearRGB film_reflectance(double thickness_m, double cos_theta)
+  {
+    const double d = thickness_m > 0.0 ? thickness_m : 0.0; // also NaN -> 0
+    const double c = cos_theta >= 0.0 ? std::min(cos_theta, 1.0) : 0.0;
+    const SRGB   s = reflectance_table()(d, c);
+    return {decode_srgb(s.r), decode_srgb(s.g), decode_srgb(s.b)};
+  }
+
+  std::string camera_problem(const Camera &c)
+  {
+    for (const std::string &p :
+         {position_problem(c), fov_problem(c), size_problem(c.width), size_problem(c.height)})
+      if (!p.empty())
+        return p;
+    return up_problem(c);
+  }
+
+  // ----------------------------------------------------------------- scene
+
+  struct FilmRenderer::Scene
+  {
+    RTCDevice   device   = nullptr;
+    RTCScene    handle   = nullptr;
+    RTCGeometry geometry = nullptr;
+    float      *vertices = nullptr; // Embree's vertex buffer, 3 floats each
+    std::vector<std::array<unsigned int, 3>> triangles;
+    unsigned int n_vertices = 0;
+    double       extent     = 0; // bounding-box diagonal
+    std::string  error;          // first Embree error, if any
+
+    Scene()
+    {
+      device = rtcNewDevice(nullptr);
+      if (!device)
+        throw std::runtime_error("cannot create the Embree device (error " +
+                                 std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+      rtcSetDeviceErrorFunction(device, embree_error, &error);
+    }
+
+    ~Scene()
+    {
+      release();
+      rtcReleaseDevice(device);
+    }
+
+    void release()
+    {
+      if (geometry)
+        rtcReleaseGeometry(geometry);
+      if (handle)
+        rtcReleaseScene(handle);
+      geometry = nullptr;
+      handle   = nullptr;
+      vertices = nullptr;
+      triangles.clear();
+      n_vertices = 0;
+    }
+
+    void check(const char *what)
+    {
+      if (!error.empty())
+        {
+          const std::string message = std::string(what) + ": " + error;
+          error.clear();
+          throw std::runtime_error(message);
+        }
+    }
+
+    void build(const SurfaceMesh &mesh)
+    {
+      release();
+      handle = rtcNewScene(device);
+      // Robust: no cracks along shared edges, so rays never slip through
+      // a closed film.
+      rtcSetSceneFlags(handle, RTC_SCENE_FLAG_ROBUST);
+      geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+      vertices = static_cast<float *>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                              RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                              mesh.vertices.size()));
+      auto *index = static_cast<unsigned int *>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned int),
+        mesh.triangles.size()));
+      check("creating the Embree geometry");
+      for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+        for (unsigned int k = 0; k < 3; ++k)
+          index[3 * t + k] = mesh.triangles[t][k];
+      copy_vertices(mesh);
+      rtcCommitGeometry(geometry);
+      rtcAttachGeometry(handle, geometry);
+      rtcCommitScene(handle);
+      check("building the Embree scene");
+      triangles  = mesh.triangles;
+      n_vertices = mesh.vertices.size();
+    }
+
+    // True if any coordinate changed (compared as the floats Embree holds).
+    bool copy_vertices(const SurfaceMesh &mesh)
+    {
+      bool     changed = false;
+      Vector   low, high;
+      for (unsigned int d = 0; d < 3; ++d)
+        low[d] = high[d] = mesh.vertices.empty() ? 0.0 : mesh.vertices[0][d];
+      for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            const double x = mesh.vertices[v][d];
+            if (!std::isfinite(x))
+              throw std::invalid_argument("FilmRenderer: vertex " + std::to_string(v) +
+                                          " is not finite");
+            low[d]  = std::min(low[d], x);
+            high[d] = std::max(high[d], x);
+            const float f = float(x);
+            if (vertices[3 * v + d] != f)
+              {
+                vertices[3 * v + d] = f;
+                changed             = true;
+              }
+          }
+      extent = (high - low).norm();
+      return changed;
+    }
+
+    void update_vertices(const SurfaceMesh &mesh, Statistics &stats)
+    {
+      if (!copy_vertices(mesh))
+        return; // a static mesh costs nothing
+      rtcUpdateGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0);
+      rtcCommitGeometry(geometry);
+      rtcCommitScene(handle);
+      check("updating the Embree scene");
+      ++stats.vertex_updates;
+    }
+  };
+
+  // -------------------------------------------------------------- renderer
+
+  FilmRenderer::FilmRenderer()                                  = default;
+  FilmRenderer::~FilmRenderer()                                 = default;
+  FilmRenderer::FilmRenderer(FilmRenderer &&) noexcept            = default;
+  FilmRenderer &FilmRenderer::operator=(FilmRenderer &&) noexcept = default;
+
+  void FilmRenderer::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    const auto point = Patterns::List(Patterns::Double(), 3, 3);
+    prm.enter_subsection("Images");
+    prm.declare_entry("Interval", "0", Patterns::Integer(0),
+                      "Time steps between PNG images of the film in its interference "
+                      "colours (ray cast, see doc/rendering.md); 0 = no images.");
+    prm.declare_entry("Camera position", "0.15, -0.25, 0.12", point,
+                      "Where the pinhole camera is [m]; three numbers x, y, z.");
+    prm.declare_entry("Camera target", "0, 0, 0", point,
+                      "The point the camera looks at, at the image centre [m]; "
+                      "must differ from the camera position.");
+    prm.declare_entry("Up", "0, 0, 1", Patterns::List(Patterns::Double(), 3, 3),
+                      "World up: points to the top of the image and to the bright "
+                      "sky the film reflects. Not parallel to the view direction.");
+    prm.declare_entry("Field of view", "35", Patterns::Double(),
+                      "Vertical opening angle of the camera in degrees, between 0 "
+                      "and 180 (exclusive).");
+    prm.declare_entry("Width", "640", Patterns::Integer(),
+                      "Image width in pixels, 1 to 8192.");
+    prm.declare_entry("Height", "480", Patterns::Integer(),
+                      "Image height in pixels, 1 to 8192.");
+    prm.declare_entry("Background", "0.18", Patterns::Double(0, 1),
+                      "Grey level of the neutral backdrop seen through the film and "
+                      "around it, as linear radiance 0..1 (0.18 = mid grey, sRGB 118 "
+                      "of 255). Not affected by the exposure.");
+    prm.declare_entry("Exposure", "1", Patterns::Double(0),
+                      "Multiplier on the light the film reflects (its reflectance "
+                      "times the sky radiance, 0.25 below to 4 at the zenith), not on "
+                      "the backdrop or the light transmitted through the film. "
+                      "Above 1 makes the faint true colours stronger against the "
+                      "backdrop. Must be positive.");
+    prm.leave_subsection();
+  }
+
+  void FilmRenderer::parse_parameters(Parameters &prm)
+  {
+    Subsection s(prm, "Images");
+    image_interval = prm.get_integer("Interval");
+
+    Camera c;
+    c.position = dealii::Point<3>(parse_vector(prm, "Camera position"));
+    c.target   = dealii::Point<3>(parse_vector(prm, "Camera target"));
+    c.up       = parse_vector(prm, "Up");
+    c.field_of_view_degrees = prm.get_double("Field of view");
+    const long width  = prm.get_integer("Width");
+    const long height = prm.get_integer("Height");
+
+    if (!finite(c.position))
+      prm.fail("Camera position", "not a finite point");
+    if (const std::string p = position_problem(c); !p.empty())
+      prm.fail("Camera target", p);
+    if (const std::string p = up_problem(c); !p.empty())
+      prm.fail("Up", p);
+    if (const std::string p = fov_problem(c); !p.empty())
+      prm.fail("Field of view", p);
+    if (width <= 0 || width > long(max_pixels))
+      prm.fail("Width", size_problem(0));
+    if (height <= 0 || height > long(max_pixels))
+      prm.fail("Height", size_problem(0));
+    c.width  = width;
+    c.height = height;
+    view     = c;
+
+    backdrop            = prm.get_double("Background");
+    reflection_exposure = prm.get_positive("Exposure");
+  }
+
+  void FilmRenderer::set_camera(const Camera &camera)
+  {
+    if (const std::string p = camera_problem(camera); !p.empty())
+      throw std::invalid_argument("FilmRenderer camera: " + p);
+    view = camera;
+  }
+
+  void FilmRenderer::set_background(double linear_grey)
+  {
+    if (!(linear_grey >= 0.0 && linear_grey <= 1.0))
+      throw std::invalid_argument("FilmRenderer: the background must be in [0, 1]");
+    backdrop = linear_grey;
+  }
+
+  void FilmRenderer::set_exposure(double exposure)
+  {
+    if (!(exposure > 0.0 && std::isfinite(exposure)))
+      throw std::invalid_argument("FilmRenderer: the exposure must be positive");
+    reflection_exposure = exposure;
+  }
+
+  void FilmRenderer::update_scene(const SurfaceMesh &mesh)
+  {
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+      for (const unsigned int v : mesh.triangles[t])
+        if (v >= mesh.vertices.size())
+          throw std::invalid_argument("FilmRenderer: triangle " + std::to_string(t) +
+                                      " refers to vertex " + std::to_string(v) + " of " +
+                                      std::to_string(mesh.vertices.size()));
+    if (!scene)
+      scene = std::make_unique<Scene>();
+    if (scene->handle && scene->n_vertices == mesh.vertices.size() &&
+        scene->triangles == mesh.triangles)
+      scene->update_vertices(mesh, stats);
+    else
+      {
+        scene->build(mesh);
+        ++stats.scene_builds;
+      }
+  }
+
+  RgbImage FilmRenderer::image(const SurfaceMesh &mesh, const std::vector<double> &thickness)
+  {
+    if (thickness.size() != mesh.vertices.size())
+      throw std::invalid_argument("FilmRenderer: " + std::to_string(thickness.size()) +
+                                  " thickness values for " +
+                                  std::to_string(mesh.vertices.size()) + " vertices");
+    if (const std::string p = camera_problem(view); !p.empty())
+      throw std::invalid_argument("FilmRenderer camera: " + p);
+
+    RgbImage picture(view.width, view.height);
+    const bool empty = mesh.triangles.empty();
+    if (!empty)
+      {
+        update_scene(mesh);
+        reflectance_table(); // build it once, outside the threads
+      }
+
+    const View   frame(view);
+    const double exposure = reflection_exposure;
+    const double grey     = backdrop;
+    const RTCScene handle = empty ? nullptr : scene->handle;
+    // Past a hit, the next layer must start a little beyond it, or the
+    // same film (or its neighbour across an edge) is found again.
+    const double offset = empty ? 0.0 : 1e-6 * scene->extent;
+
+    const auto trace = [&](const Vector &direction) -> LinearRGB {
+      LinearRGB light{0.0, 0.0, 0.0};
+      LinearRGB through{1.0, 1.0, 1.0};
+      if (empty)
+        return {grey, grey, grey};
+
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT; // neighbouring primary rays
+      float tnear = 0.0f;
+      for (unsigned int layer = 0; layer < max_layers; ++layer)
+        {
+          RTCRayHit hit;
+          hit.ray.org_x     = float(frame.origin[0]);
+          hit.ray.org_y     = float(frame.origin[1]);
+          hit.ray.org_z     = float(frame.origin[2]);
+          hit.ray.dir_x     = float(direction[0]);
+          hit.ray.dir_y     = float(direction[1]);
+          hit.ray.dir_z     = float(direction[2]);
+          hit.ray.tnear     = tnear;
+          hit.ray.tfar      = std::numeric_limits<float>::infinity();
+          hit.ray.time      = 0.0f;
+          hit.ray.mask      = ~0u;
+          hit.ray.id        = 0;
+          hit.ray.flags     = 0;
+          hit.hit.geomID    = RTC_INVALID_GEOMETRY_ID;
+          hit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+          rtcIntersect1(handle, &context, &hit);
+          if (hit.hit.geomID == RTC_INVALID_GEOMETRY_ID)
+            break;
+
+          const auto  &tri = mesh.triangles[hit.hit.primID];
+          const double u = hit.hit.u, v = hit.hit.v;
+          const double h = (1.0 - u - v) * thickness[tri[0]] + u * thickness[tri[1]] +
+                           v * thickness[tri[2]];
+          Vector normal;
+          normal[0] = hit.hit.Ng_x;
+          normal[1] = hit.hit.Ng_y;
+          normal[2] = hit.hit.Ng_z;
+          const double length = normal.norm();
+          if (length > 0.0)
+            {
+              normal /= length;
+              const double along     = direction * normal;
+              const Vector mirror    = direction - 2.0 * along * normal;
+              const double sky       = environment::radiance(mirror, frame.sky_up);
+              const LinearRGB r      = film_reflectance(h, std::abs(along));
+              for (unsigned int k = 0; k < 3; ++k)
+                {
+                  light[k] += through[k] * exposure * r[k] * sky;
+                  through[k] *= 1.0 - r[k];
+                }
+            }
+          const double t = hit.ray.tfar;
+          tnear          = float(t + offset + 1e-6 * t);
+        }
+      for (unsigned int k = 0; k < 3; ++k)
+        light[k] += through[k] * grey;
+      return light;
+    };
+
+    const unsigned int width = view.width, height = view.height;
+    dealii::parallel::apply_to_subranges(
+      0u, height,
+      [&](const unsigned int first_row, const unsigned int end_row) {
+        for (unsigned int y = first_row; y < end_row; ++y)
+          for (unsigned int x = 0; x < width; ++x)
+            {
+              const LinearRGB c = trace(frame.direction(x, y, width, height));
+              unsigned char *pixel = picture.at(x, y);
+              for (unsigned int k = 0; k < 3; ++k)
+                pixel[k] = srgb_byte(c[k]);
+            }
+      },
+      4);
+    ++stats.images;
+    return picture;
+  }
+
+  void FilmRenderer::render(const SurfaceMesh &mesh, const std::vector<double> &thickness,
+                            const std::string &png_file)
+  {
+    write_png(png_file, image(mesh, thickness));
+  }
+} // namespace lamella::render

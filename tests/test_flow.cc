@@ -1,0 +1,270 @@
+// Verification of film flow on static surfaces (MODEL.md sections 3-4):
+// the draining equilibrium and the exact draining transient for the
+// coupled scheme (space and time), the split scheme on the same case, film
+// mass over 1000 steps, and the stability of each scheme. Runs go through
+// the shipped Newton-pattern scene with -s overrides.
+
+#include <deal.II/base/mpi.h>
+
+#include <lamella/app/simulation.h>
+#include <lamella/base/errors.h>
+
+#include "test_support.h"
+
+#include <chrono>
+#include <sstream>
+
+using namespace lamella;
+using namespace lamella::testing;
+
+namespace
+{
+  const std::string newton = std::string(LAMELLA_SOURCE_DIR) + "/prm/newton_pattern.prm";
+
+  std::string number(double x)
+  {
+    std::ostringstream s;
+    s.precision(17);
+    s << x;
+    return s.str();
+  }
+
+  /// The scene on a structured vertical rectangle (10 cm, N x N), quiet.
+  std::vector<std::string> draining(unsigned int N, std::vector<std::string> more = {})
+  {
+    std::vector<std::string> o = {"Mesh/Source=rectangle",
+                                  "Mesh/Rectangle/Subdivisions=" + std::to_string(N) + "," + std::to_string(N),
+                                  "Output/Directory=", "Output/Diagnostics interval=0",
+                                  "Output/Progress=false"};
+    o.insert(o.end(), more.begin(), more.end());
+    return o;
+  }
+
+  // The first draining mode about the equilibrium (MODEL.md 4.3), z up,
+  // g = -9.81: phi_1 = exp(a z)(cos kz + B sin kz), a = g/(2c^2), k = pi/L,
+  // B = (g/c^2 - a)/k, lambda_1 = c^2 k^2 + g^2/(4c^2); amplitude
+  // a_1(t) = exp(-gamma t/2)(cos wt + gamma/(2w) sin wt), w^2 = lambda_1 - gamma^2/4.
+  const std::string c2 = "(c^2)";
+  const std::string a_ = "(-g/(2*" + c2 + "))";
+  const std::string k_ = "(pi/L)";
+  const std::string B_ = "((-g/" + c2 + "-" + a_ + ")/" + k_ + ")";
+  const std::string phi1 = "exp(" + a_ + "*z)*(cos(" + k_ + "*z)+" + B_ + "*sin(" + k_ + "*z))";
+  const std::string lambda1 = "(" + c2 + "*" + k_ + "^2+g^2/(4*" + c2 + "))";
+  const std::string omega = "sqrt(" + lambda1 + "-G^2/4)";
+  const std::string amplitude = "exp(-G*t/2)*(cos(" + omega + "*t)+G/(2*" + omega + ")*sin(" + omega + "*t))";
+  const std::string equilibrium = "H*(L*g/c^2)*exp(-z*g/c^2)/(1-exp(-L*g/c^2))";
+
+  std::vector<std::string> transient(double gamma, double eps)
+  {
+    return {"Initial conditions/Function constants=H=500, L=0.1, g=9.81, G=" + number(gamma) + ", E=" + number(eps),
+            "Initial conditions/Thickness=" + equilibrium + "+E*" + phi1,
+            "Analytic solution/Thickness=" + equilibrium + "+E*" + amplitude + "*" + phi1,
+            "Film flow/Damping rate=" + number(gamma), "Advection/Method=none"};
+  }
+
+  void draining_equilibrium()
+  {
+    // Critically damped-ish drag: the film settles in well under a second.
+    std::vector<double> n, coupled, split_error, split_range;
+    for (const unsigned int N : {8u, 16u, 32u, 64u})
+      {
+        Simulation sim(newton, draining(N, {"Film flow/Damping rate=40", "Simulation/End time=2",
+                                            "Simulation/Time step=0.005"}));
+        const RunSummary s = sim.run();
+        n.push_back(N);
+        coupled.push_back(s.final.l2_error_nm);
+      }
+    auto p = convergence_table("Draining equilibrium, coupled scheme (10 cm vertical film, l = 3 cm): RMS error vs h0 exp(-z/l) [nm]",
+                               "draining_equilibrium_coupled.csv", "cells_per_side", n, coupled);
+    check("coupled: equilibrium order (16->32)", p[2] >= 1.8, p[2], ">= 1.8");
+    check("coupled: equilibrium order (32->64)", p[3] >= 1.8, p[3], ">= 1.8");
+    check("coupled: equilibrium error on 64x64 below 1 nm", coupled.back() < 1, coupled.back(), "< 1 nm");
+
+    // The paper's strong wire condition (normal velocity removed in wire
+    // triangles) on the same case: it converges, but more slowly.
+    std::vector<double> strong;
+    for (const unsigned int N : {8u, 16u, 32u, 64u})
+      {
+        Simulation sim(newton, draining(N, {"Film flow/Damping rate=40", "Film flow/Wire condition=strong",
+                                            "Simulation/End time=2", "Simulation/Time step=0.005"}));
+        strong.push_back(sim.run().final.l2_error_nm);
+      }
+    p = convergence_table("Draining equilibrium, coupled scheme, strong wire condition: RMS error [nm]",
+                          "draining_equilibrium_coupled_strong_wires.csv", "cells_per_side", n, strong);
+    check("coupled, strong wires: converges (order > 1)", p[3] > 1, p[3], "> 1");
+    check("coupled, strong wires: less accurate than weak on 64x64", strong.back() > coupled.back(),
+          strong.back(), "> weak");
+
+    // The split scheme on the same case (explicit waves: dt below its limit).
+    for (const unsigned int N : {8u, 16u, 32u})
+      {
+        Simulation sim(newton, draining(N, {"Film flow/Scheme=split", "Film flow/Damping rate=40",
+                                            "Simulation/End time=2", "Simulation/Time step=0.001"}));
+        const RunSummary s = sim.run();
+        split_error.push_back(s.final.l2_error_nm);
+        split_range.push_back(s.final.max_thickness_nm - s.final.min_thickness_nm);
+      }
+    std::vector<double> n3(n.begin(), n.begin() + 3);
+    convergence_table("Draining equilibrium, split scheme (paper): RMS error vs the exponential [nm]; max-min thickness [nm]",
+                      "draining_equilibrium_split.csv", "cells_per_side", n3, split_error,
+                      {{"thickness_range_nm", split_range}});
+    // MODEL.md: the projection removes gravity from a flat uniform film.
+    check("split: a flat film does not drain (max-min thickness < 1 nm of 500)",
+          split_range.back() < 1, split_range.back(), "< 1 nm");
+    check("split: far from the exponential (error > 100 nm)", split_error.back() > 100, split_error.back(), "> 100 nm");
+  }
+
+  void draining_transient()
+  {
+    const double gamma = 2, eps = 5; // perturbation of 5 nm on ~500 nm: linear regime
+    // Space, at a step small enough for the finest mesh.
+    std::vector<double> n, err;
+    for (const unsigned int N : {8u, 16u, 32u})
+      {
+        auto o = draining(N, transient(gamma, eps));
+        o.push_back("Simulation/End time=0.1");
+        o.push_back("Simulation/Time step=0.00001");
+        Simulation sim(newton, o);
+        n.push_back(N);
+        err.push_back(sim.run().final.l2_error_nm);
+      }
+    auto p = convergence_table("Draining transient (first mode, 5 nm, gamma = 2/s) at t = 0.1 s, dt = 1e-5 s: RMS error vs exact [nm]",
+                               "draining_transient_space.csv", "cells_per_side", n, err);
+    check("coupled: transient spatial order (16->32)", p[2] >= 1.7, p[2], ">= 1.7");
+
+    // Time, on the 16x16 mesh against a run with 64x more steps (the
+    // mesh's own spatial error would hide the time error otherwise).
+    const auto final_thickness = [&](unsigned int steps) {
+      auto o = draining(16, transient(gamma, eps));
+      o.push_back("Simulation/End time=0.1");
+      o.push_back("Simulation/Time step=" + number(0.1 / steps));
+      Simulation sim(newton, o);
+      sim.run();
+      return sim.state().thickness;
+    };
+    const Simulation probe(newton, draining(16));
+    const auto      &fem       = *probe.state().fem;
+    const Vector     reference = final_thickness(51200);
+    std::vector<double> steps, terr;
+    for (const unsigned int n_steps : {200u, 400u, 800u, 1600u})
+      {
+        Vector h = final_thickness(n_steps);
+        h -= reference;
+        steps.push_back(n_steps);
+        terr.push_back(1e9 * std::sqrt(fem.mass_matrix().matrix_norm_square(h) / fem.total_area()));
+      }
+    p = convergence_table("Draining transient, 16x16, t = 0.1 s: RMS difference to a 51200-step run [nm]",
+                          "draining_transient_time.csv", "steps", steps, terr);
+    check("coupled: transient temporal order (first order, finest pair)", p.back() >= 0.9 && p.back() <= 1.2,
+          p.back(), "~1");
+  }
+
+  void mass()
+  {
+    // 1000 steps of the Newton scene (gmsh mesh, semi-Lagrangian advection).
+    const auto run = [](std::vector<std::string> o) {
+      o.insert(o.end(), {"Output/Directory=", "Output/Diagnostics interval=0", "Output/Progress=false"});
+      Simulation sim(newton, o);
+      return sim.run().final.mass_drift;
+    };
+    const double coupled = run({"Simulation/Time step=0.001", "Simulation/End time=1"});
+    check("coupled: relative mass drift over 1000 steps", coupled < 1e-12, coupled, "< 1e-12");
+    const double bfecc = run({"Simulation/Time step=0.001", "Simulation/End time=1", "Advection/Method=bfecc"});
+    check("coupled + BFECC: relative mass drift over 1000 steps", bfecc < 1e-12, bfecc, "< 1e-12");
+    const std::vector<std::string> split = {"Film flow/Scheme=split", "Simulation/Time step=0.0002",
+                                            "Film flow/Gravity=0, 0, 0",
+                                            "Simulation/End time=0.2",
+                                            "Initial conditions/Thickness=500+200*sin(31.4*x)*sin(31.4*z)",
+                                            "Initial conditions/Velocity=0.05*sin(31.4*z); 0; 0.05*sin(31.4*x)"};
+    const double corrected = run(split);
+    check("split + correction: relative mass drift over 1000 steps", corrected < 1e-12, corrected, "< 1e-12");
+    auto uncorrected_run = split;
+    uncorrected_run.push_back("Split scheme/Mass correction=false");
+    const double uncorrected = run(uncorrected_run);
+    std::cout << "  split without correction: relative mass drift over 1000 steps " << uncorrected << "\n";
+    check("split without correction drifts (semi-Lagrangian h is not conservative)", uncorrected > 1e-10,
+          uncorrected, "> 1e-10 (reported)");
+    std::ofstream(results_file("mass_drift.csv")) << "case,relative_drift_1000_steps\ncoupled," << coupled
+                                                  << "\ncoupled_bfecc," << bfecc << "\nsplit_corrected,"
+                                                  << corrected << "\nsplit_uncorrected," << uncorrected << "\n";
+  }
+
+  /// Largest dt (up to a cap) for which 200 steps of the draining case stay
+  /// finite and in range; beyond it the run stops with a diagnosis.
+  double largest_stable_dt(const std::string &scheme, unsigned int N, double cap, std::string &failure)
+  {
+    const auto stable = [&](double dt) {
+      try
+        {
+          Simulation sim(newton, draining(N, {"Film flow/Scheme=" + scheme, "Film flow/Check stability limit=false",
+                                              "Initial conditions/Velocity=0.05*sin(31.4*z); 0; 0.05*sin(31.4*x)",
+                                              "Simulation/Time step=" + number(dt),
+                                              "Simulation/End time=" + number(200 * dt)}));
+          sim.run();
+          return true;
+        }
+      catch (const NumericalBreakdown &e)
+        {
+          failure = e.what();
+          return false;
+        }
+    };
+    if (stable(cap))
+      return cap;
+    double lo = cap / 1024, hi = cap;
+    if (!stable(lo))
+      return 0;
+    for (unsigned int k = 0; k < 12; ++k)
+      {
+        const double mid = std::sqrt(lo * hi);
+        (stable(mid) ? lo : hi) = mid;
+      }
+    stable(hi * 1.5); // the failure message beyond the limit
+    return lo;
+  }
+
+  void stability()
+  {
+    std::vector<double> n, split, coupled;
+    std::string         split_failure, coupled_failure;
+    for (const unsigned int N : {8u, 16u, 32u})
+      {
+        n.push_back(N);
+        split.push_back(largest_stable_dt("split", N, 0.1, split_failure));
+        coupled.push_back(largest_stable_dt("coupled", N, 0.1, coupled_failure));
+      }
+    const auto p = convergence_table("Largest stable dt [s] over 200 steps (draining with a stirred start); cap 0.1 s",
+                                     "flow_stability.csv", "cells_per_side", n, split,
+                                     {{"coupled_dt_max", coupled}}, "split_dt_max");
+    std::cout << "  split beyond its limit: " << split_failure << "\n";
+    std::cout << "  coupled beyond its limit: " << coupled_failure << "\n";
+    check("split: explicit limit shrinks with h (order ~1)", p.back() > 0.7 && p.back() < 1.3, p.back(), "~1");
+    check("split: stopped with a diagnosis naming the stage", split_failure.find("stage 'film flow'") != std::string::npos,
+          split.back(), "diagnosis");
+    // Measured: the coupled scheme's limit does not shrink with the mesh
+    // (no wave CFL; it is set by the flow itself) and is ~10x the split one.
+    check("coupled: limit does not shrink with h", coupled[2] >= 0.9 * coupled[0], coupled[2] / coupled[0],
+          ">= 0.9 x the coarse one");
+    check("coupled: limit >= 5x the split scheme's on 32x32", coupled[2] >= 5 * split[2], coupled[2] / split[2], ">= 5");
+    check("coupled: stopped with a diagnosis naming the stage",
+          coupled_failure.find("stage 'film flow'") != std::string::npos, coupled.back(), "diagnosis");
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
+  try
+    {
+      return run_cases(argc, argv,
+                       {{"draining_equilibrium", draining_equilibrium},
+                        {"draining_transient", draining_transient},
+                        {"mass", mass},
+                        {"stability", stability}});
+    }
+  catch (const std::exception &e)
+    {
+      std::cout << "FAIL: unexpected exception: " << e.what() << "\n";
+      return 1;
+    }
+}
