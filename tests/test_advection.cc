@@ -76,6 +76,21 @@ namespace
 
   double l2(const Surface &s, const Vector &e) { return std::sqrt(s.fem->mass_matrix().matrix_norm_square(e)); }
 
+  /// Extra table columns: the tables print them with 4 decimals.
+  std::vector<double> ratio(const std::vector<double> &a, const std::vector<double> &b)
+  {
+    std::vector<double> r(a.size());
+    for (unsigned int k = 0; k < a.size(); ++k)
+      r[k] = a[k] / b[k];
+    return r;
+  }
+  std::vector<double> percent(std::vector<double> a)
+  {
+    for (double &x : a)
+      x *= 100;
+    return a;
+  }
+
   bool valid(const Location &L, unsigned int n_triangles)
   {
     const auto &b = L.barycentric;
@@ -347,9 +362,9 @@ namespace
     const auto p_sl = convergence_table("Solid-body rotation of a Gaussian cap (sigma = 0.35 R), one turn in 4f steps: "
                                         "relative L2 error, semi-Lagrangian",
                                         "advection_rotation_sl.csv", "frequency", n, sl,
-                                        {{"steps", steps}, {"mass_change", sl_mass}});
+                                        {{"steps", steps}, {"mass_change_%", percent(sl_mass)}});
     const auto p_bf = convergence_table("... BFECC with limiter", "advection_rotation_bfecc.csv", "frequency", n, bfecc,
-                                        {{"steps", steps}, {"mass_change", bfecc_mass}});
+                                        {{"steps", steps}, {"mass_change_%", percent(bfecc_mass)}});
     const auto p_bn = convergence_table("... BFECC without limiter", "advection_rotation_bfecc_unlimited.csv",
                                         "frequency", n, bfecc_free);
     check("rotation: SL order (fixed CFL)", p_sl.back() > 0.9, p_sl.back(), "> 0.9");
@@ -413,16 +428,17 @@ namespace
       }
     auto p = convergence_table("Rotation field Omega x X transported by the rotation: relative L2 error after ONE step "
                                "(4f steps per turn) vs the exact solution, SL",
-                               "advection_vector_one_step.csv", "frequency", n, one[0], {{"bfecc", one[1]}});
+                               "advection_vector_one_step.csv", "frequency", n, one[0],
+                               {{"BFECC_error/SL_error", ratio(one[1], one[0])}});
     check("vector transport, one step: SL error order", p.back() > 1.8, p.back(), "> 1.8");
     check("vector transport, one step: SL error on f=64", one[0].back() < 1e-3, one[0].back(), "< 1e-3");
     p = convergence_table("... after one full turn vs exact, SL", "advection_vector_turn_sl.csv", "frequency", n,
-                          turn[0], {{"vs_initial_field", steady}, {"magnitude_error", magnitude[0]}});
+                          turn[0], {{"vs_initial_field", steady}, {"magnitude_error_%", percent(magnitude[0])}});
     check("vector transport, one turn: SL error order", p.back() > 0.75, p.back(), "> 0.75");
     check("vector transport, one turn: the field is not the initial one (holonomy), on f=64",
           steady.back() > 1, steady.back(), "> 1 (exact: 1.37)");
     p = convergence_table("... after one full turn vs exact, BFECC with limiter", "advection_vector_turn_bfecc.csv",
-                          "frequency", n, turn[1], {{"magnitude_error", magnitude[1]}});
+                          "frequency", n, turn[1], {{"magnitude_error_%", percent(magnitude[1])}});
     // BFECC on P0 vectors is asymptotically first order: centroids are not
     // centres of symmetry of the mesh, so the forward and backward
     // interpolation errors do not cancel as they do at vertices (measured
@@ -437,9 +453,66 @@ namespace
           magnitude[1].back(), "< 1e-3");
     p = convergence_table("... after one full turn vs exact, BFECC without limiter",
                           "advection_vector_turn_bfecc_unlimited.csv", "frequency", n, turn[2],
-                          {{"magnitude_error", magnitude[2]}});
+                          {{"magnitude_error_%", percent(magnitude[2])}});
     check("vector transport, one turn: the limiter costs little accuracy (limited / unlimited error, f=64)",
           turn[1].back() < 1.1 * turn[2].back(), turn[1].back() / turn[2].back(), "< 1.1");
+  }
+
+  // ---------------------------------------------------------------------
+  // 4b. Why BFECC is second order for P1 but first order for P0.
+
+  /// One step of a uniform translation (Courant number 1.3) of
+  /// sin(3x) cos(2y) on a flat structured unit square: the one-step error
+  /// of BFECC is O(h^3) at vertices (the mesh is point-symmetric about
+  /// every vertex, so the forward and backward interpolation errors
+  /// cancel), but only O(h^2) at centroids, which are no centres of
+  /// symmetry. Over a fixed time (1/h steps) that is order 2 vs order 1.
+  void bfecc_symmetry()
+  {
+    const auto F = [](const Tangent &x) { return std::sin(3 * x[0]) * std::cos(2 * x[1]); };
+    std::vector<double> n, p1_sl, p1_bf, p0_sl, p0_bf;
+    for (const unsigned int N : {16u, 32u, 64u, 128u})
+      {
+        const auto S = make(rectangle({0, 0, 0}, Tangent{{1, 0, 0}}, Tangent{{0, 1, 0}}, N, N, {1, 2, 3, 4}),
+                            "unit square");
+        Tangent    U{{0.83, 0.31, 0}};
+        U /= U.norm();
+        const double dt = 1.3 / N;
+        const auto   inside = [](const Tangent &x) { return x[0] > 0.2 && x[0] < 0.8 && x[1] > 0.2 && x[1] < 0.8; };
+        Vector       f(S->mesh.n_vertices()), out;
+        for (unsigned int i = 0; i < f.size(); ++i)
+          f[i] = F(S->mesh.vertices[i]);
+        std::vector<Tangent> w(S->mesh.n_triangles()), w_out;
+        for (unsigned int t = 0; t < w.size(); ++t)
+          w[t] = Tangent{{F(centroid(S->mesh, t)), 0, 0}};
+        SemiLagrangianAdvection advection(*S->fem);
+        for (const auto scheme : {AdvectionScheme::semi_lagrangian, AdvectionScheme::bfecc})
+          {
+            advection.prepare(std::vector<Tangent>(w.size(), U), dt, scheme, false);
+            advection.advect(f, out);
+            advection.advect(w, w_out);
+            double e1 = 0, e0 = 0;
+            for (unsigned int i = 0; i < f.size(); ++i)
+              if (inside(S->mesh.vertices[i]))
+                e1 = std::max(e1, std::abs(out[i] - F(S->mesh.vertices[i] - dt * U)));
+            for (unsigned int t = 0; t < w.size(); ++t)
+              if (inside(centroid(S->mesh, t)))
+                e0 = std::max(e0, (w_out[t] - Tangent{{F(centroid(S->mesh, t) - dt * U), 0, 0}}).norm());
+            (scheme == AdvectionScheme::bfecc ? p1_bf : p1_sl).push_back(e1);
+            (scheme == AdvectionScheme::bfecc ? p0_bf : p0_sl).push_back(e0);
+          }
+        n.push_back(N);
+      }
+    const auto p1 = convergence_table("One step of translation (CFL 1.3) on a flat structured square, max error: "
+                                      "BFECC at vertices (P1 scalar)",
+                                      "advection_bfecc_p1_step.csv", "cells_per_side", n, p1_bf,
+                                      {{"SL_error/BFECC_error", ratio(p1_sl, p1_bf)}});
+    const auto p0 = convergence_table("... BFECC at centroids (P0 vector)", "advection_bfecc_p0_step.csv",
+                                      "cells_per_side", n, p0_bf, {{"SL_error/BFECC_error", ratio(p0_sl, p0_bf)}});
+    check("BFECC one-step error order at vertices", p1.back() > 2.7, p1.back(), "> 2.7 (3)");
+    check("BFECC one-step error order at centroids", p0.back() > 1.8, p0.back(), "> 1.8 (2)");
+    check("BFECC reduces the one-step P0 error", p0_bf.back() < 0.2 * p0_sl.back(), p0_bf.back() / p0_sl.back(),
+          "< 0.2");
   }
 
   // ---------------------------------------------------------------------
@@ -658,6 +731,7 @@ int main(int argc, char **argv)
                     {"trajectory", trajectory},
                     {"rotation_scalar", rotation_scalar},
                     {"rotation_vector", rotation_vector},
+                    {"bfecc_symmetry", bfecc_symmetry},
                     {"robustness", robustness},
                     {"timing", timing}});
 }

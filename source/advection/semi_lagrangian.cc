@@ -146,26 +146,15 @@ namespace lamella
     resize(vertex_end, nv);
     resize(cell_end, nt);
     resize(cell_transport, nt);
+    // Vertices and centroids in one loop: one pass, balanced over the cores.
     Tally tally;
-    parallel_for(nv, [&](unsigned int begin, unsigned int end) {
+    parallel_for(nv + nt, [&](unsigned int begin, unsigned int end) {
       unsigned long c = 0;
       unsigned int  m = 0, capped = 0, wire = 0;
-      for (unsigned int v = begin; v < end; ++v)
+      for (unsigned int i = begin; i < end; ++i)
         {
-          const auto w = trace_vertex(v, tau, U, vertex_end[v]);
-          c += w.crossings;
-          m = std::max(m, w.crossings);
-          capped += w.capped;
-          wire += w.wire;
-        }
-      tally.merge(c, m, capped, wire);
-    });
-    parallel_for(nt, [&](unsigned int begin, unsigned int end) {
-      unsigned long c = 0;
-      unsigned int  m = 0, capped = 0, wire = 0;
-      for (unsigned int t = begin; t < end; ++t)
-        {
-          const auto w = trace_cell(t, tau, U, cell_end[t], cell_transport[t]);
+          const auto w = i < nv ? trace_vertex(i, tau, U, vertex_end[i]) :
+                                  trace_cell(i - nv, tau, U, cell_end[i - nv], cell_transport[i - nv]);
           c += w.crossings;
           m = std::max(m, w.crossings);
           capped += w.capped;

@@ -38,19 +38,19 @@ namespace lamella
     }
 
     /// Barycentric coordinates clamped to >= 0 and renormalised.
-    inline void clamp_barycentric(std::array<double, 3> &l)
+    inline void clamp_barycentric(double l0, double l1, double l2, std::array<double, 3> &out)
     {
-      double sum = 0;
-      for (double &x : l)
-        {
-          x = x > 0 ? x : 0;
-          sum += x;
-        }
+      l0               = l0 > 0 ? l0 : 0;
+      l1               = l1 > 0 ? l1 : 0;
+      l2               = l2 > 0 ? l2 : 0;
+      const double sum = l0 + l1 + l2;
       if (sum > 0)
-        for (double &x : l)
-          x /= sum;
+        {
+          const double inverse = 1 / sum;
+          out                  = {{l0 * inverse, l1 * inverse, l2 * inverse}};
+        }
       else
-        l = {{1. / 3, 1. / 3, 1. / 3}};
+        out = {{1. / 3, 1. / 3, 1. / 3}};
     }
   } // namespace
 
@@ -59,11 +59,13 @@ namespace lamella
   {
     const unsigned int nt = m.n_triangles(), nv = m.n_vertices();
     triangles.resize(nt);
+    cells.resize(nt);
     std::vector<double> area(nt);
 
     for (unsigned int t = 0; t < nt; ++t)
       {
         Triangle &T = triangles[t];
+        Cell     &C = cells[t];
         T.v         = m.triangles[t];
         for (const unsigned int v : T.v)
           if (v >= nv)
@@ -92,9 +94,9 @@ namespace lamella
             // grad lambda_k = perp(q_{k+2} - q_{k+1}) / 2A, perp(x, y) = (-y, x).
             const double dx = q[(k + 2) % 3][0] - q[(k + 1) % 3][0];
             const double dy = q[(k + 2) % 3][1] - q[(k + 1) % 3][1];
-            T.g[k][0]           = -dy / twice_area_2d;
-            T.g[k][1]           = dx / twice_area_2d;
-            T.g_inverse_norm[k] = twice_area_2d / std::sqrt(dx * dx + dy * dy);
+            C.g[k][0]           = -dy / twice_area_2d;
+            C.g[k][1]           = dx / twice_area_2d;
+            C.g_inverse_norm[k] = twice_area_2d / std::sqrt(dx * dx + dy * dy);
           }
         area[t] = 0.5 * twice_area;
       }
@@ -127,22 +129,24 @@ namespace lamella
           std::binary_search(wires.begin(), wires.end(), std::make_pair(halves[i].lo, halves[i].hi));
         for (unsigned int h = i; h < j; ++h)
           {
-            Edge &E     = triangles[halves[h].triangle].edge[halves[h].k];
-            E.neighbour = -1;
-            E.first = E.second = E.opposite = 0;
-            E.rotation                      = identity;
+            Cell               &C = cells[halves[h].triangle];
+            const unsigned char k = halves[h].k;
+            C.neighbour[k]        = -1;
+            C.first[k] = C.second[k] = C.opposite[k] = 0;
+            C.rotation[k]                            = identity;
           }
         if (j == i + 2 && !wire)
           for (unsigned int side = 0; side < 2; ++side)
             {
               const HalfEdge &me = halves[i + side], &other = halves[i + 1 - side];
               const Triangle &T = triangles[me.triangle], &U = triangles[other.triangle];
-              Edge           &E = triangles[me.triangle].edge[me.k];
+              const Cell     &CU = cells[other.triangle];
+              Cell           &C  = cells[me.triangle];
               const unsigned int v1 = T.v[(me.k + 1) % 3], v2 = T.v[(me.k + 2) % 3];
-              E.neighbour = other.triangle;
-              E.first     = local_index(U.v, v1);
-              E.second    = local_index(U.v, v2);
-              E.opposite  = other.k;
+              C.neighbour[me.k] = other.triangle;
+              C.first[me.k]     = local_index(U.v, v1);
+              C.second[me.k]    = local_index(U.v, v2);
+              C.opposite[me.k]  = other.k;
 
               // Unfolding: the edge direction e stays, this triangle's
               // outward edge normal goes to the neighbour's inward one.
@@ -156,12 +160,12 @@ namespace lamella
               ety /= nt_;
               eux /= nu;
               euy /= nu;
-              const double mtx = -T.g[me.k][0] * T.g_inverse_norm[me.k];
-              const double mty = -T.g[me.k][1] * T.g_inverse_norm[me.k];
-              const double mux = -U.g[other.k][0] * U.g_inverse_norm[other.k];
-              const double muy = -U.g[other.k][1] * U.g_inverse_norm[other.k];
-              E.rotation = {{eux * etx - mux * mtx, eux * ety - mux * mty,
-                             euy * etx - muy * mtx, euy * ety - muy * mty}};
+              const double mtx = -C.g[me.k][0] * C.g_inverse_norm[me.k];
+              const double mty = -C.g[me.k][1] * C.g_inverse_norm[me.k];
+              const double mux = -CU.g[other.k][0] * CU.g_inverse_norm[other.k];
+              const double muy = -CU.g[other.k][1] * CU.g_inverse_norm[other.k];
+              C.rotation[me.k] = {{eux * etx - mux * mtx, eux * ety - mux * mty,
+                                   euy * etx - muy * mtx, euy * ety - muy * mty}};
             }
         i = j;
       }
@@ -261,88 +265,107 @@ namespace lamella
       }
   }
 
-  SurfaceTracer::Walk
-  SurfaceTracer::walk(Location &location, double dx, double dy, Transport &transport) const
+  void SurfaceTracer::walk(Location &location, double dx, double dy, Transport &transport,
+                           Walk &result) const
   {
-    Walk result{location.triangle, 0, false, false};
+    const unsigned int start = location.triangle;
+    result.start_triangle    = start;
+    result.crossings         = 0;
+    result.wire              = false;
+    result.capped            = false;
     if (!(std::isfinite(dx) && std::isfinite(dy)))
-      return result;
-    std::array<double, 3> &l       = location.barycentric;
-    int                    entered = -1;
+      return;
+    unsigned int t         = start;
+    unsigned int crossings = 0;
+    double       l0 = location.barycentric[0], l1 = location.barycentric[1], l2 = location.barycentric[2];
+    // A path leaves no edge it runs along within 1e-12 rad: round-off must
+    // not stop a path sliding along a wire. Squared, relative to |d|^2
+    // (unfoldings keep |d|; it shrinks with the rest of the step).
+    double tolerance2 = 1e-24 * (dx * dx + dy * dy);
+    int    entered    = -1;
     for (;;)
       {
-        const Triangle &T = triangles[location.triangle];
+        const Cell &C = cells[t];
         // Rates of the barycentric coordinates along the whole remaining
         // displacement: lambda(s) = lambda + s r, s in [0, 1].
-        double r[3];
-        for (unsigned int k = 0; k < 3; ++k)
-          r[k] = T.g[k][0] * dx + T.g[k][1] * dy;
+        const double r[3] = {C.g[0][0] * dx + C.g[0][1] * dy, C.g[1][0] * dx + C.g[1][1] * dy,
+                             C.g[2][0] * dx + C.g[2][1] * dy};
+        const double l[3] = {l0, l1, l2};
 
-        // The first edge the path reaches (lambda_k = 0) before s = 1. Never
-        // back through the edge just entered (the rate there is >= 0 up to
-        // round-off), and not through an edge the path runs along (within
-        // 1e-12 rad: round-off must not stop a path sliding along a wire).
-        // At a vertex two edges can tie at s = 0: the one the path leaves
-        // more steeply wins, then the lower index.
-        const double parallel = -1e-12 * std::sqrt(dx * dx + dy * dy);
-        int          exit     = -1;
-        double       s_exit   = 1;
+        // The first edge the path reaches (lambda_k = 0) before s = 1, as
+        // s = num / den without dividing. Never back through the edge just
+        // entered (its rate is >= 0 up to round-off). At a vertex two edges
+        // can tie at s = 0: the one the path leaves more steeply wins, then
+        // the lower index.
+        int    exit = -1;
+        double num = 1, den = 1;
         for (int k = 0; k < 3; ++k)
-          if (k != entered && r[k] * T.g_inverse_norm[k] < parallel)
-            {
-              const double s = l[k] / -r[k];
-              if (s < s_exit || (s == s_exit && exit >= 0 && r[k] < r[exit]))
-                {
-                  s_exit = s;
-                  exit   = k;
-                }
-            }
+          {
+            const double rk = r[k];
+            if (k == entered || !(rk < 0) ||
+                rk * rk * C.g_inverse_norm[k] * C.g_inverse_norm[k] <= tolerance2)
+              continue;
+            const double a = l[k] * den, b = num * -rk;
+            if (a < b || (a == b && exit >= 0 && rk < r[exit]))
+              {
+                num  = l[k];
+                den  = -rk;
+                exit = k;
+              }
+          }
         if (exit < 0)
           {
-            for (unsigned int k = 0; k < 3; ++k)
-              l[k] += r[k];
-            clamp_barycentric(l);
-            return result;
+            clamp_barycentric(l0 + r[0], l1 + r[1], l2 + r[2], location.barycentric);
+            location.triangle = t;
+            result.crossings  = crossings;
+            return;
           }
 
-        for (unsigned int k = 0; k < 3; ++k)
-          l[k] += s_exit * r[k];
-        l[exit] = 0;
-        clamp_barycentric(l);
-        const double rest = 1 - s_exit;
+        // To the exit point on the edge: one coordinate there, the other 1
+        // minus it (exactly on the edge).
+        const double       s  = num / den;
+        const unsigned int k1 = exit == 2 ? 0 : exit + 1, k2 = exit == 0 ? 2 : exit - 1;
+        double             a1 = l[k1] + s * r[k1];
+        a1                    = a1 < 0 ? 0 : (a1 > 1 ? 1 : a1);
+        const double a2       = 1 - a1;
+        const double rest     = 1 - s;
         dx *= rest;
         dy *= rest;
+        tolerance2 *= rest * rest;
 
-        const Edge &E = T.edge[exit];
-        if (E.neighbour < 0)
+        const int next = C.neighbour[exit];
+        if (next < 0 || crossings >= cap)
           {
-            result.wire = true;
-            return result;
-          }
-        if (result.crossings >= cap)
-          {
-            result.capped = true;
-            return result;
+            std::array<double, 3> &out = location.barycentric;
+            out[exit]                  = 0;
+            out[k1]                    = a1;
+            out[k2]                    = a2;
+            location.triangle          = t;
+            result.crossings           = crossings;
+            result.wire                = next < 0;
+            result.capped              = next >= 0;
+            return;
           }
 
         // Into the neighbour: the point keeps its two edge coordinates, the
         // displacement and the transport are unfolded about the edge.
-        const std::array<double, 3> old = l;
-        l[E.first]    = old[(exit + 1) % 3];
-        l[E.second]   = old[(exit + 2) % 3];
-        l[E.opposite] = 0;
-        const double x = dx, y = dy;
-        dx = E.rotation[0] * x + E.rotation[1] * y;
-        dy = E.rotation[2] * x + E.rotation[3] * y;
-        multiply_from_left(E.rotation, transport);
-        location.triangle = E.neighbour;
-        entered           = E.opposite;
-        ++result.crossings;
+        const unsigned int f = C.first[exit], g = C.second[exit];
+        l0                  = f == 0 ? a1 : (g == 0 ? a2 : 0);
+        l1                  = f == 1 ? a1 : (g == 1 ? a2 : 0);
+        l2                  = f == 2 ? a1 : (g == 2 ? a2 : 0);
+        const Transport &R  = C.rotation[exit];
+        const double     x = dx, y = dy;
+        dx = R[0] * x + R[1] * y;
+        dy = R[2] * x + R[3] * y;
+        multiply_from_left(R, transport);
+        entered = C.opposite[exit];
+        t       = next;
+        ++crossings;
       }
   }
 
-  SurfaceTracer::Walk SurfaceTracer::walk_from_vertex(unsigned int v, const Tangent &d,
-                                                      Location &location, Transport &transport) const
+  void SurfaceTracer::walk_from_vertex(unsigned int v, const Tangent &d, Location &location,
+                                       Transport &transport, Walk &result) const
   {
     // The corner at v whose wedge contains d projected into its plane: both
     // coordinates of the other two vertices grow along d. Scores are the
@@ -354,12 +377,12 @@ namespace lamella
       {
         const unsigned int t = incident[i];
         const unsigned int k = incident_corner[i];
-        const Triangle    &T = triangles[t];
+        const Cell        &C = cells[t];
         double             x, y;
         to_frame(t, d, x, y);
         const unsigned int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-        const double s1 = (T.g[k1][0] * x + T.g[k1][1] * y) * T.g_inverse_norm[k1];
-        const double s2 = (T.g[k2][0] * x + T.g[k2][1] * y) * T.g_inverse_norm[k2];
+        const double s1 = (C.g[k1][0] * x + C.g[k1][1] * y) * C.g_inverse_norm[k1];
+        const double s2 = (C.g[k2][0] * x + C.g[k2][1] * y) * C.g_inverse_norm[k2];
         const double score = std::min(s1, s2);
         if (score > best_score)
           {
@@ -375,9 +398,7 @@ namespace lamella
     location.barycentric           = {{0, 0, 0}};
     location.barycentric[incident_corner[best]] = 1;
     transport                      = identity;
-    Walk w                         = walk(location, best_x, best_y, transport);
-    w.start_triangle               = incident[best];
-    return w;
+    walk(location, best_x, best_y, transport, result);
   }
 
   dealii::Point<3> SurfaceTracer::position(const Location &location) const

@@ -8,6 +8,7 @@
 #include <lamella/advection/advection_settings.h>
 #include <lamella/fem/linear_solver.h>
 #include <lamella/physics/film_forces.h>
+#include <lamella/render/film_renderer.h>
 
 #include <chrono>
 #include <cmath>
@@ -136,6 +137,7 @@ namespace lamella
 
     LinearSolverSettings::declare_parameters(prm);
     AdvectionSettings::declare_parameters(prm);
+    render::FilmRenderer::declare_parameters(prm);
     Registry<Stage>::declare_all(prm);
   }
 
@@ -172,6 +174,8 @@ namespace lamella
       diagnostics_interval = prm.get_integer("Diagnostics interval");
       progress             = prm.get_bool("Progress");
     }
+
+    renderer.parse_parameters(prm);
 
     film.mesh = create_mesh(prm);
     film.fem  = std::make_unique<SurfaceFEM>(film.mesh);
@@ -304,12 +308,27 @@ namespace lamella
       fields.write(film, {{"exact_thickness_nm", &exact_values}});
     };
 
+    // Images: one PNG per interval into NAME_images/, numbered by step.
+    const bool images = writes && renderer.interval() > 0;
+    if (images)
+      fs::create_directories(output_directory + "/" + name + "_images");
+    const auto write_image = [&]() {
+      dealii::TimerOutput::Scope scope(timer, "images");
+      std::ostringstream file;
+      file << output_directory << "/" << name << "_images/" << name << "_" << std::setw(6)
+           << std::setfill('0') << film.step << ".png";
+      renderer.render(film.mesh, std::vector<double>(film.thickness.begin(), film.thickness.end()),
+                      file.str());
+    };
+
     RunSummary summary;
     const auto wall_start = std::chrono::steady_clock::now();
     summary.initial = diagnostics.measure(film, exact_thickness.get());
     diagnostics.append(summary.initial);
     if (writes && (write_vtu || write_hdf5))
       output_fields();
+    if (images)
+      write_image();
 
     ProgressLine progress_line(steps, progress);
     try
@@ -335,6 +354,8 @@ namespace lamella
             if (writes && (write_vtu || write_hdf5) &&
                 (last || (output_interval && n % output_interval == 0)))
               output_fields();
+            if (images && (last || n % renderer.interval() == 0))
+              write_image();
             progress_line.update(n, film.time);
           }
       }

@@ -64,7 +64,12 @@ namespace lamella
     /// rotations crossed, i.e. it maps vectors in the frame at the start
     /// (or where @p transport started) to the frame at the end. Never fails:
     /// at a wire or at the crossing cap the path stops on that edge.
-    Walk walk(Location &location, double dx, double dy, Transport &transport) const;
+    Walk walk(Location &location, double dx, double dy, Transport &transport) const
+    {
+      Walk result;
+      walk(location, dx, dy, transport, result);
+      return result;
+    }
 
     /// Walks from vertex @p v by the 3D displacement @p d: @p d is projected
     /// onto the incident triangle whose corner at v contains it (the
@@ -72,7 +77,12 @@ namespace lamella
     /// path starts there; @p transport starts as the identity in that
     /// triangle's frame (Walk::start_triangle).
     Walk walk_from_vertex(unsigned int v, const Tangent &d, Location &location,
-                          Transport &transport) const;
+                          Transport &transport) const
+    {
+      Walk result;
+      walk_from_vertex(v, d, location, transport, result);
+      return result;
+    }
 
     /// The point in space.
     dealii::Point<3> position(const Location &location) const;
@@ -114,6 +124,13 @@ namespace lamella
     unsigned int max_crossings() const { return cap; }
 
   private:
+    // The work of walk() and walk_from_vertex(); the result is written field
+    // by field (returning the small struct by value costs a store-forwarding
+    // stall per call).
+    void walk(Location &location, double dx, double dy, Transport &transport, Walk &result) const;
+    void walk_from_vertex(unsigned int v, const Tangent &d, Location &location, Transport &transport,
+                          Walk &result) const;
+
     /// What a walk reads, one triangle in three cache lines.
     struct alignas(64) Cell
     {

@@ -7,6 +7,7 @@
 #include <lamella/io/diagnostics.h>
 #include <lamella/physics/film_state.h>
 #include <lamella/physics/stage.h>
+#include <lamella/render/film_renderer.h>
 
 #include <map>
 #include <memory>
@@ -62,6 +63,8 @@ namespace lamella
     double                   initial_max_thickness = 0;
 
     std::unique_ptr<dealii::Function<3>> exact_thickness; ///< [m], or null
+
+    render::FilmRenderer renderer;
 
     std::string  output_directory;
     bool         write_vtu = true, write_hdf5 = false, progress = true;
