@@ -110,7 +110,7 @@ namespace
 
     std::unique_ptr<Surface> mesh() const
     {
-      return make(rectangle(origin, u, v, nu, nv, {1, 2, 3, 4}), "rectangle");
+      return make(rectangle(origin, u, v, nu, nv, {{1, 2, 3, 4}}), "rectangle");
     }
     // Plane coordinates in metres and back.
     std::array<double, 2> st(const dealii::Point<3> &x) const
@@ -245,7 +245,7 @@ namespace
     // velocity is exactly linear inside (centrally symmetric vertex rings),
     // so the departure error is the midpoint rule's, (Omega dt)^3 r / 6.
     {
-      const auto S = make(rectangle({0, 0, 0}, Tangent{{1, 0, 0}}, Tangent{{0, 1, 0}}, 64, 64, {1, 2, 3, 4}),
+      const auto S = make(rectangle({0, 0, 0}, Tangent{{1, 0, 0}}, Tangent{{0, 1, 0}}, 64, 64, {{1, 2, 3, 4}}),
                           "unit square");
       const dealii::Point<3> c(0.5, 0.5, 0);
       const Tangent          omega{{0, 0, 1}};
@@ -473,7 +473,7 @@ namespace
     std::vector<double> n, p1_sl, p1_bf, p0_sl, p0_bf;
     for (const unsigned int N : {16u, 32u, 64u, 128u})
       {
-        const auto S = make(rectangle({0, 0, 0}, Tangent{{1, 0, 0}}, Tangent{{0, 1, 0}}, N, N, {1, 2, 3, 4}),
+        const auto S = make(rectangle({0, 0, 0}, Tangent{{1, 0, 0}}, Tangent{{0, 1, 0}}, N, N, {{1, 2, 3, 4}}),
                             "unit square");
         Tangent    U{{0.83, 0.31, 0}};
         U /= U.norm();
@@ -525,7 +525,7 @@ namespace
   std::unique_ptr<Surface> sliver_square()
   {
     const unsigned int n    = 16;
-    SurfaceMesh        mesh = rectangle({0, 0, 0}, Tangent{{0.1, 0, 0}}, Tangent{{0, 0.1, 0}}, n, n, {1, 2, 3, 4});
+    SurfaceMesh        mesh = rectangle({0, 0, 0}, Tangent{{0.1, 0, 0}}, Tangent{{0, 0.1, 0}}, n, n, {{1, 2, 3, 4}});
     for (unsigned int j = 1; j < n; j += 3)
       for (unsigned int i = 1; i + 1 < n; i += 3)
         mesh.vertices[j * (n + 1) + i][0] += (1 - 1e-6) * 0.1 / n;
@@ -607,7 +607,7 @@ namespace
     // Vertex averages of random vectors are ~0.3: traces ~3 sphere radii.
     check_robust("sphere f=16, random velocity, dt = 10 R/|u|", *ball, 1.0, 10.0, 4096, 200);
     check_robust("sphere f=16, same with a cap of 50 crossings", *ball, 1.0, 10.0, 50, 50);
-    const auto square = make(rectangle({0, 0, 0}, Tangent{{0.1, 0.02, 0}}, Tangent{{0, 0.03, 0.09}}, 24, 24, {1, 2, 3, 4}),
+    const auto square = make(rectangle({0, 0, 0}, Tangent{{0.1, 0.02, 0}}, Tangent{{0, 0.03, 0.09}}, 24, 24, {{1, 2, 3, 4}}),
                              "tilted square");
     check_robust("tilted square 24x24, random velocity, dt = 100 L/|u|", *square, 1.0, 10.0, 4096, 20);
     const auto slivers = sliver_square();

@@ -53,8 +53,9 @@ namespace lamella
     };
 
     /// Builds triangle adjacency, frames, barycentric gradients and the edge
-    /// rotations once. Boundary edges, edges in mesh.wire_edges and
-    /// non-manifold edges stop paths. A walk that has crossed
+    /// rotations once (the mesh must outlive the tracer; neighbours need not
+    /// be consistently oriented). Boundary edges, edges in mesh.wire_edges
+    /// and non-manifold edges stop paths. A walk that has crossed
     /// @p max_crossings edges stops where it is.
     explicit SurfaceTracer(const SurfaceMesh &mesh, unsigned int max_crossings = 4096);
 
@@ -113,7 +114,9 @@ namespace lamella
     int neighbour(unsigned int t, unsigned int k) const { return cells[t].neighbour[k]; }
 
     /// Triangles around vertex v: [begin, end) into incident_triangles(),
-    /// with the area weights |T| / sum |T| in incident_weights().
+    /// with the reconstruction weights in incident_weights(): area weights,
+    /// corrected to be exact for linear fields as far as they stay >= 0
+    /// (they sum to 1).
     unsigned int incident_begin(unsigned int v) const { return incident_offset[v]; }
     unsigned int incident_end(unsigned int v) const { return incident_offset[v + 1]; }
     const std::vector<unsigned int> &incident_triangles() const { return incident; }
@@ -181,6 +184,7 @@ namespace lamella
   public:
     using Location = SurfaceTracer::Location;
 
+    /// Of the last prepare(), over all its traces (backward and forward).
     struct Statistics
     {
       unsigned int  traces         = 0;
@@ -192,7 +196,8 @@ namespace lamella
       unsigned int  stopped_at_wire = 0;
     };
 
-    /// Builds the tracer on fem.mesh() (adjacency, frames) once.
+    /// Builds the tracer on fem.mesh() (adjacency, frames) once; the mesh
+    /// must outlive this object and keep its vertices (static surfaces).
     explicit SemiLagrangianAdvection(const SurfaceFEM &fem, unsigned int max_crossings = 4096);
 
     /// Traces the departure points of the P1 dofs (vertices) and of the P0
@@ -209,19 +214,30 @@ namespace lamella
     /// triangle's plane. @p out may be @p in.
     void advect(const std::vector<Tangent> &in, std::vector<Tangent> &out) const;
 
-    /// The P1 -> vertex reconstruction used for velocities and P0 vectors:
-    /// area-weighted averages of the triangles around each vertex (3D).
+    /// The P0 -> vertex reconstruction used for velocities and P0 vectors:
+    /// convex weighted averages (3D) of the triangles around each vertex,
+    /// area weights corrected to be exact for linear fields where that
+    /// keeps them >= 0 (SurfaceTracer::incident_weights()).
     void vertex_vectors(const std::vector<Tangent> &cell_vectors,
                         std::vector<Tangent> &at_vertices) const;
 
     /// Departure (backward) and, with BFECC, arrival (forward) points of the
-    /// last prepare(), and the transports (departure or arrival frame ->
-    /// destination triangle's frame, as SurfaceTracer::walk() gives them:
-    /// start frame -> end frame) of the P0 traces.
+    /// last prepare(), and for the P0 traces the transports as
+    /// SurfaceTracer::walk() gives them: destination triangle's frame ->
+    /// frame at the departure (arrival) point; vectors come back with the
+    /// transpose.
     const std::vector<Location> &vertex_departures() const { return vertex_back; }
     const std::vector<Location> &cell_departures() const { return cell_back; }
     const std::vector<Location> &vertex_arrivals() const { return vertex_forward; }
     const std::vector<Location> &cell_arrivals() const { return cell_forward; }
+    const std::vector<SurfaceTracer::Transport> &cell_departure_transports() const
+    {
+      return cell_back_transport;
+    }
+    const std::vector<SurfaceTracer::Transport> &cell_arrival_transports() const
+    {
+      return cell_forward_transport;
+    }
     const Statistics            &statistics() const { return stats; }
     const SurfaceTracer         &tracer() const { return surface; }
 
