@@ -61,12 +61,14 @@ namespace
     std::cout << "giantBubble.obj (20,939 vertices), 100 steps, ms per step:\n";
     for (const std::string scheme : {"coupled", "split"})
       for (const std::string advection : {"semi-lagrangian", "bfecc"})
-        for (const std::string solver : {"direct", "amg"})
+        for (const std::string solver : {"direct", "amg", "cg"})
           {
+            if (scheme == "split" && solver == "cg")
+              continue; // Jacobi-CG is for mass-dominated systems, not Poisson
             const RunSummary s = run(src + "/benchmarks/giant_bubble.prm",
                                      {"Mesh/File/File name=" + mesh, "Film flow/Scheme=" + scheme,
                                       "Advection/Method=" + advection, "Linear solver/Method=" + solver,
-                                      "Simulation/Time step=0.0002", "Simulation/End time=0.02"});
+                                      "Simulation/Time step=0.001", "Simulation/End time=0.1"});
             const double total = s.ms_per_step.at("film flow");
             std::cout << "  " << scheme << ", " << advection << ", " << solver << ": " << std::fixed
                       << std::setprecision(2) << total << " ms/step\n";
@@ -88,7 +90,7 @@ namespace
         const unsigned int vertices = 10 * (1u << (2 * level)) + 2;
         if (vertices > max_vertices)
           break;
-        for (const std::string solver : {"direct", "amg"})
+        for (const std::string solver : {"direct", "amg", "cg"})
           {
             if (solver == "direct" && vertices > 200000)
               continue; // UMFPACK's factorisation alone takes minutes there
@@ -120,21 +122,35 @@ namespace
     std::cout << "speed against accuracy (draining transient, solid-body rotation):\n";
     for (const std::string scheme : {"coupled", "split"})
       for (const std::string advection : {"none", "semi-lagrangian", "bfecc"})
-        for (const std::string solver : {"direct", "amg"})
+        for (const std::string solver : {"direct", "amg", "cg"})
           for (const unsigned int N : {8u, 16u, 32u, 64u})
             {
-              if (scheme == "split" && advection == "none")
+              if ((scheme == "split" && advection == "none") || (scheme == "split" && solver == "cg"))
                 continue;
               // The split scheme's explicit wave step needs dt below ~0.69 h/c.
               const double dt = scheme == "split" ? 0.5 * 0.69 * (0.1 / N) / std::sqrt(0.2943) : 0.1 / (4 * N);
               const unsigned int steps = std::ceil(0.1 / dt);
-              const RunSummary s = run(newton, {"Mesh/Source=rectangle",
+              RunSummary s;
+              try
+                {
+                  s = run(newton, {"Mesh/Source=rectangle",
                                                 "Mesh/Rectangle/Subdivisions=" + std::to_string(N) + "," + std::to_string(N),
                                                 transient_constants, "Initial conditions/Thickness=" + eq + "+E*" + phi1,
                                                 "Analytic solution/Thickness=" + eq + "+E*" + amplitude + "*" + phi1,
                                                 "Film flow/Damping rate=2", "Film flow/Scheme=" + scheme,
                                                 "Advection/Method=" + advection, "Linear solver/Method=" + solver,
                                                 "Simulation/Time step=" + number(0.1 / steps), "Simulation/End time=0.1"});
+                }
+              catch (const NumericalBreakdown &e)
+                {
+                  // The split scheme does not hold the exponential: it sloshes
+                  // towards uniform and can break down at the thin top.
+                  std::cout << "  draining " << scheme << " " << advection << " " << solver << " N=" << N
+                            << ": broke down: " << e.what() << "\n";
+                  csv << "draining," << scheme << "," << advection << "," << solver << "," << N << ","
+                      << 0.1 / steps << ",nan,nan\n";
+                  continue;
+                }
               csv << "draining," << scheme << "," << advection << "," << solver << "," << N << ","
                   << 0.1 / steps << "," << s.final.l2_error_nm << "," << s.wall_time << "\n";
               std::cout << "  draining " << scheme << " " << advection << " " << solver << " N=" << N

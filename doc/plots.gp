@@ -54,3 +54,52 @@ plot "doc/data/wave_benchmark.csv" every ::1 using 1:5 with linespoints lw 2 tit
      "doc/data/wave_benchmark.csv" every ::1 using 1:10 with linespoints lw 2 title "Crank-Nicolson step, CG + AMG", \
      "doc/data/wave_benchmark.csv" every ::1 using 1:7 with linespoints lw 1 dt 2 title "UMFPACK factorisation (once)", \
      1e-5*x with lines dt 3 lc "gray" title "linear"
+
+# --- film flow ---------------------------------------------------------------
+set key top right
+set output "doc/draining_equilibrium.png"
+set title "Draining to the exponential equilibrium (10 cm vertical film, l = 3 cm)"
+set xlabel "cells per side"
+set ylabel "RMS error against h_0 exp(-z/l) [nm]"
+plot "doc/data/draining_equilibrium_coupled.csv" every ::1 using 1:2 with linespoints lw 2 title "coupled, weak wire condition", \
+     "doc/data/draining_equilibrium_coupled_strong_wires.csv" every ::1 using 1:2 with linespoints lw 2 title "coupled, strong wire condition (paper)", \
+     "doc/data/draining_equilibrium_split.csv" every ::1 using 1:2 with linespoints lw 2 title "split (paper): does not drain", \
+     600*x**-2 with lines dt 2 lc "gray" title "order 2"
+
+set output "doc/draining_transient.png"
+set title "Exact draining transient (first mode, 5 nm): coupled scheme"
+set xlabel "cells per side / steps"
+set ylabel "RMS error [nm]"
+plot "doc/data/draining_transient_space.csv" every ::1 using 1:2 with linespoints lw 2 title "space (dt = 1e-5 s), vs exact", \
+     "doc/data/draining_transient_time.csv" every ::1 using 1:2 with linespoints lw 2 title "time (16x16), vs a 51200-step run", \
+     1000*x**-2 with lines dt 2 lc "gray" title "order 2", \
+     15*x**-1 with lines dt 3 lc "gray" title "order 1"
+
+set output "doc/flow_stability.png"
+set title "Largest stable time step of each flow scheme (draining, stirred start)"
+set xlabel "mesh size h [m]"
+set ylabel "dt_{max} [s]"
+set key top left
+plot "doc/data/flow_stability.csv" every ::1 using (0.1/$1):2 with linespoints lw 2 pt 7 title "split (explicit waves): dt ~ h/c", \
+     "doc/data/flow_stability.csv" every ::1 using (0.1/$1):4 with linespoints lw 2 pt 5 title "coupled: set by the flow (positivity), not by h"
+
+set output "doc/tradeoff_draining.png"
+set title "Speed against accuracy: draining transient (every scheme, advection, solver, 8^2..64^2)"
+set xlabel "wall time [s]"
+set ylabel "RMS error at t = 0.1 s [nm]"
+set key outside right
+plot "< awk -F, '$1==\"draining\" && $2==\"coupled\" && $4==\"direct\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 7 ps 1.3 title "coupled, direct", \
+     "< awk -F, '$1==\"draining\" && $2==\"coupled\" && $4==\"amg\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 5 ps 1.3 title "coupled, AMG", \
+     "< awk -F, '$1==\"draining\" && $2==\"coupled\" && $4==\"cg\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 9 ps 1.3 title "coupled, Jacobi-CG", \
+     "< awk -F, '$1==\"draining\" && $2==\"split\" && $4==\"direct\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 6 ps 1.3 title "split, direct", \
+     "< awk -F, '$1==\"draining\" && $2==\"split\" && $4==\"amg\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 4 ps 1.3 title "split, AMG", \
+     "< awk -F, '$1==\"draining\"' doc/data/flow_tradeoffs.csv | sort -t, -k8,8g | awk -F, 'NR==1||$7<best{best=$7; print}'" using 8:7 with lines lw 2 lc "black" title "Pareto front"
+
+set output "doc/tradeoff_rotation.png"
+set title "Speed against accuracy: solid-body rotation of a blob (one turn, CFL ~ 1)"
+set xlabel "wall time [s]"
+set ylabel "RMS error after one turn [nm]"
+plot "< awk -F, '$1==\"rotation\" && $3==\"semi-lagrangian\"' doc/data/flow_tradeoffs.csv" using 8:7 with linespoints pt 7 ps 1.3 title "semi-Lagrangian", \
+     "< awk -F, '$1==\"rotation\" && $3==\"bfecc\"' doc/data/flow_tradeoffs.csv" using 8:7 with linespoints pt 5 ps 1.3 title "BFECC", \
+     "< awk -F, '$1==\"rotation\"' doc/data/flow_tradeoffs.csv | sort -t, -k8,8g | awk -F, 'NR==1||$7<best{best=$7; print}'" using 8:7 with lines lw 2 lc "black" title "Pareto front"
+set key top right

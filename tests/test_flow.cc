@@ -249,6 +249,35 @@ namespace
     check("coupled: stopped with a diagnosis naming the stage",
           coupled_failure.find("stage 'film flow'") != std::string::npos, coupled.back(), "diagnosis");
   }
+  /// The coupled scheme's explicit centred flux is damped only by the
+  /// implicit c^2 dt^2 K term: subsonic flow is fine, strongly supersonic
+  /// flow breaks down. The swirl scene on a coarse sphere at Mach 0.6 runs;
+  /// at Mach 6 it stops with a diagnosis.
+  void subsonic()
+  {
+    const std::string swirl = std::string(LAMELLA_SOURCE_DIR) + "/prm/sphere_swirl.prm";
+    const auto run = [&](double W) {
+      Simulation sim(swirl, {"Mesh/Icosphere/Refinement level=4", "Initial conditions/Function constants=R=0.05, W=" + number(W),
+                             "Simulation/End time=3", "Output/Directory=", "Output/Diagnostics interval=0",
+                             "Output/Progress=false"});
+      return sim.run();
+    };
+    const double c = std::sqrt(1.0 / 1000);
+    const RunSummary slow = run(0.4); // |u| <= 0.4 * 0.05 = 2 cm/s
+    check("coupled: subsonic swirl (Mach " + number(0.02 / c).substr(0, 4) + ") runs 300 steps with h > 0",
+          slow.steps == 300 && slow.final.min_thickness_nm > 0, slow.final.min_thickness_nm, "> 0 nm");
+    try
+      {
+        run(4.0); // 20 cm/s
+        check("coupled: supersonic swirl (Mach 6) breaks down", false, 0, "NumericalBreakdown");
+      }
+    catch (const NumericalBreakdown &e)
+      {
+        std::cout << "  message: " << e.what() << "\n";
+        check("coupled: supersonic swirl (Mach 6) breaks down with a diagnosis",
+              std::string(e.what()).find("stage 'film flow'") != std::string::npos, 6.3, "diagnosis");
+      }
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -260,7 +289,8 @@ int main(int argc, char **argv)
                        {{"draining_equilibrium", draining_equilibrium},
                         {"draining_transient", draining_transient},
                         {"mass", mass},
-                        {"stability", stability}});
+                        {"stability", stability},
+                        {"subsonic", subsonic}});
     }
   catch (const std::exception &e)
     {

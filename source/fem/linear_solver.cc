@@ -9,11 +9,14 @@ namespace lamella
   void LinearSolverSettings::declare_parameters(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Linear solver");
-    prm.declare_entry("Method", "direct", dealii::Patterns::Selection("direct|amg"),
+    prm.declare_entry("Method", "direct", dealii::Patterns::Selection("direct|amg|cg"),
                       "'direct': UMFPACK sparse LU, factored once while the mesh is "
                       "static and reused every step. 'amg': conjugate gradients with "
                       "a Trilinos ML algebraic multigrid preconditioner (less memory "
-                      "on large meshes).");
+                      "on large meshes). 'cg': conjugate gradients with a Jacobi "
+                      "preconditioner, started from the previous solution: the "
+                      "fastest when the system is mass-dominated (c dt much smaller "
+                      "than the mesh size); slow for Poisson-like systems.");
     prm.declare_entry("Tolerance", "1e-12", dealii::Patterns::Double(0, 1),
                       "CG stopping criterion: residual norm relative to the right "
                       "hand side's.");
@@ -37,10 +40,16 @@ namespace lamella
     settings = s;
     direct.reset();
     amg.reset();
+    jacobi.reset();
     if (settings.method == "direct")
       {
         direct = std::make_unique<dealii::SparseDirectUMFPACK>();
         direct->initialize(A);
+      }
+    else if (settings.method == "cg")
+      {
+        jacobi = std::make_unique<dealii::PreconditionJacobi<dealii::SparseMatrix<double>>>();
+        jacobi->initialize(A);
       }
     else
       {
@@ -66,11 +75,14 @@ namespace lamella
     dealii::SolverCG<dealii::Vector<double>> cg(control);
     try
       {
-        cg.solve(*matrix, x, b, *amg);
+        if (jacobi)
+          cg.solve(*matrix, x, b, *jacobi);
+        else
+          cg.solve(*matrix, x, b, *amg);
       }
     catch (const dealii::SolverControl::NoConvergence &exc)
       {
-        throw NumericalBreakdown("linear solver: CG+AMG did not converge in " +
+        throw NumericalBreakdown("linear solver: CG (" + settings.method + ") did not converge in " +
                                  std::to_string(exc.last_step) + " iterations (residual " +
                                  std::to_string(exc.last_residual) + ")");
       }

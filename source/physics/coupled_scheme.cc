@@ -27,6 +27,7 @@ namespace lamella
       system.copy_from(mass);
       system.add(c2 * dt * dt, fem.stiffness_matrix());
       solver.initialize(system, context.solver);
+      component = vertex_components(state.mesh, n_components);
       rhs.reinit(fem.n_dofs());
       divergence.reinit(fem.n_dofs());
     }
@@ -43,6 +44,7 @@ namespace lamella
       rhs.add(-dt, divergence);
       // The old thickness is the CG start: a few iterations suffice.
       solver.solve(rhs, state.thickness);
+      conserve_mass(fem, state.thickness);
 
       fem.gradient(state.thickness, gradient);
       const double drag = 1 / (1 + context.damping * dt);
@@ -51,6 +53,25 @@ namespace lamella
     }
 
   private:
+    /// An iterative solve leaves a residual r; its sum per component is the
+    /// mass it would create. Since A 1_c = M 1_c (K 1_c = 0), adding
+    /// (1_c^T r / 1_c^T M 1_c) 1_c removes it exactly, so mass conservation
+    /// does not depend on the solver tolerance.
+    void conserve_mass(const SurfaceFEM &fem, Vector &h) const
+    {
+      std::vector<double> excess(n_components, 0.), area(n_components, 0.);
+      for (unsigned int i = 0; i < fem.n_dofs(); ++i)
+        {
+          const double m = fem.lumped_mass()[i]; // (M 1)_i for lumped and consistent M
+          excess[component[i]] += rhs[i] - m * h[i];
+          area[component[i]] += m;
+        }
+      for (unsigned int i = 0; i < fem.n_dofs(); ++i)
+        h[i] += excess[component[i]] / area[component[i]];
+    }
+
+    std::vector<unsigned int>    component;
+    unsigned int                 n_components = 0;
     double                       c2 = 0;
     dealii::SparseMatrix<double> mass, system;
     SPDSolver                    solver;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/lac/precondition.h>
 #include <deal.II/lac/sparse_direct.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/trilinos_precondition.h>
@@ -14,8 +15,8 @@
 namespace lamella
 {
   /// How symmetric positive definite systems are solved: a sparse direct
-  /// factorisation (UMFPACK, factored once while the matrix is unchanged) or
-  /// CG preconditioned by Trilinos ML algebraic multigrid.
+  /// factorisation (UMFPACK, factored once while the matrix is unchanged),
+  /// CG preconditioned by Trilinos ML algebraic multigrid, or CG with Jacobi.
   struct LinearSolverSettings
   {
     std::string  method         = "direct";
@@ -43,5 +44,6 @@ namespace lamella
     LinearSolverSettings                                     settings;
     std::unique_ptr<dealii::SparseDirectUMFPACK>             direct;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
+    std::unique_ptr<dealii::PreconditionJacobi<dealii::SparseMatrix<double>>> jacobi;
   };
 } // namespace lamella
