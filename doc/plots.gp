@@ -91,15 +91,27 @@ set key outside right
 plot "< awk -F, '$1==\"draining\" && $2==\"coupled\" && $4==\"direct\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 7 ps 1.3 title "coupled, direct", \
      "< awk -F, '$1==\"draining\" && $2==\"coupled\" && $4==\"amg\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 5 ps 1.3 title "coupled, AMG", \
      "< awk -F, '$1==\"draining\" && $2==\"coupled\" && $4==\"cg\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 9 ps 1.3 title "coupled, Jacobi-CG", \
-     "< awk -F, '$1==\"draining\" && $2==\"split\" && $4==\"direct\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 6 ps 1.3 title "split, direct", \
-     "< awk -F, '$1==\"draining\" && $2==\"split\" && $4==\"amg\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 4 ps 1.3 title "split, AMG", \
-     "< awk -F, '$1==\"draining\"' doc/data/flow_tradeoffs.csv | sort -t, -k8,8g | awk -F, 'NR==1||$7<best{best=$7; print}'" using 8:7 with lines lw 2 lc "black" title "Pareto front"
+     "< awk -F, '$1==\"draining\" && $7!=\"nan\"' doc/data/flow_tradeoffs.csv | sort -t, -k8,8g | awk -F, 'NR==1||$7<best{best=$7; print}'" using 8:7 with steps lw 2 lc "black" title "Pareto front"
+set label 1 "split scheme: breaks down (negative thickness at the thin top, t = 0.09 s) on every mesh" at graph 0.02, graph 0.04 font ",9"
 
+unset label 1
 set output "doc/tradeoff_rotation.png"
-set title "Speed against accuracy: solid-body rotation of a blob (one turn, CFL ~ 1)"
+set title "Speed against accuracy: solid-body rotation of a blob (one turn, Courant number about 1)"
 set xlabel "wall time [s]"
 set ylabel "RMS error after one turn [nm]"
 plot "< awk -F, '$1==\"rotation\" && $3==\"semi-lagrangian\"' doc/data/flow_tradeoffs.csv" using 8:7 with linespoints pt 7 ps 1.3 title "semi-Lagrangian", \
      "< awk -F, '$1==\"rotation\" && $3==\"bfecc\"' doc/data/flow_tradeoffs.csv" using 8:7 with linespoints pt 5 ps 1.3 title "BFECC", \
-     "< awk -F, '$1==\"rotation\"' doc/data/flow_tradeoffs.csv | sort -t, -k8,8g | awk -F, 'NR==1||$7<best{best=$7; print}'" using 8:7 with lines lw 2 lc "black" title "Pareto front"
+     "< awk -F, '$1==\"rotation\"' doc/data/flow_tradeoffs.csv | sort -t, -k8,8g | awk -F, 'NR==1||$7<best{best=$7; print}'" using 8:7 with steps lw 2 lc "black" title "Pareto front"
 set key top right
+
+set output "doc/flow_scaling.png"
+set title "Film flow step (coupled + semi-Lagrangian) against mesh size (icospheres, 2 cores)"
+set xlabel "vertices"
+set ylabel "ms per step"
+set key top left
+set logscale xy
+plot "< awk -F, '$2==\"direct\"' doc/data/flow_icospheres.csv" using 1:3 with linespoints lw 2 title "UMFPACK (factored once)", \
+     "< awk -F, '$2==\"amg\"' doc/data/flow_icospheres.csv" using 1:3 with linespoints lw 2 title "CG + AMG", \
+     "< awk -F, '$2==\"cg\"' doc/data/flow_icospheres.csv" using 1:3 with linespoints lw 2 title "CG + Jacobi", \
+     "< awk -F, '$2==\"cg\"' doc/data/flow_icospheres.csv" using 1:4 with linespoints lw 1 dt 2 title "of which: advection of u", \
+     6.47 with lines dt 3 lc "black" title "giantBubble.obj (20,939 vertices): 6.5 ms (authors' code: 155.8 ms)"
