@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <limits>
-#include <sstream>
 
 namespace lamella
 {
@@ -86,15 +85,10 @@ namespace lamella
     if (strong_wires)
       context.wires->apply(state.velocity);
     scheme->initialize(state, dt, context);
-    if (context.check_stability && dt > scheme->stability_limit())
-      {
-        std::ostringstream msg;
-        msg << "Simulation/Time step = " << dt << " s exceeds the stability limit "
-            << scheme->stability_limit() << " s of the '" << scheme_name
-            << "' scheme's explicit wave step on this mesh; use a smaller step or the "
-               "'coupled' scheme";
-        throw InputError(msg.str());
-      }
+    if (context.check_stability)
+      require_stable_step(dt, scheme->stability_limit(),
+                          "the '" + scheme_name + "' scheme's explicit wave step",
+                          "use a smaller step or the 'coupled' scheme");
   }
 
   void FilmFlow::advance(FilmState &state, double dt)
@@ -129,12 +123,8 @@ namespace lamella
 
   std::string FilmFlow::diagnose(double dt) const
   {
-    if (!scheme || !(dt > 0.9 * scheme->stability_limit()))
-      return "";
-    std::ostringstream msg;
-    msg << "dt = " << dt << " s is at or above the stability limit ~" << scheme->stability_limit()
-        << " s of the '" << scheme_name << "' scheme";
-    return msg.str();
+    return scheme ? stability_note(dt, scheme->stability_limit(), "the '" + scheme_name + "' scheme")
+                  : "";
   }
 
   LAMELLA_REGISTER(Stage, FilmFlow, "film flow",

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <random>
-#include <sstream>
 
 namespace lamella
 {
@@ -234,15 +233,10 @@ namespace lamella
                            fixed, solver);
     for (const unsigned int i : fixed)
       state.thickness_rate[i] = 0;
-    if (check_stability && dt > integrator->stability_limit())
-      {
-        std::ostringstream msg;
-        msg << "Simulation/Time step = " << dt << " s exceeds the stability limit "
-            << integrator->stability_limit() << " s of the '" << integrator_name
-            << "' thickness-wave integrator on this mesh; use a smaller step or "
-               "'crank nicolson'";
-        throw InputError(msg.str());
-      }
+    if (check_stability)
+      require_stable_step(dt, integrator->stability_limit(),
+                          "the '" + integrator_name + "' thickness-wave integrator",
+                          "use a smaller step or 'crank nicolson'");
   }
 
   void ThicknessWaves::advance(FilmState &state, double)
@@ -252,12 +246,9 @@ namespace lamella
 
   std::string ThicknessWaves::diagnose(double dt) const
   {
-    if (!integrator || !(dt > 0.9 * integrator->stability_limit()))
-      return "";
-    std::ostringstream msg;
-    msg << "dt = " << dt << " s is at or above the explicit stability limit ~"
-        << integrator->stability_limit() << " s (2/(c sqrt(lambda_max)))";
-    return msg.str();
+    return integrator ? stability_note(dt, integrator->stability_limit(),
+                                       "the explicit wave step (2/(c sqrt(lambda_max)))")
+                      : "";
   }
 
   LAMELLA_REGISTER(Stage, ThicknessWaves, "thickness waves",

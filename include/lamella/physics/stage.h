@@ -28,4 +28,12 @@ namespace lamella
     /// breakdown in summary.json); empty if it has none.
     virtual std::map<std::string, double> part_timings() const { return {}; }
   };
+
+  /// Start-up check of an explicit method: throws InputError naming the
+  /// time step when dt exceeds @p limit, suggesting @p remedy.
+  void require_stable_step(double dt, double limit, const std::string &method,
+                           const std::string &remedy);
+
+  /// For Stage::diagnose(): a sentence when dt is at or near @p limit.
+  std::string stability_note(double dt, double limit, const std::string &method);
 } // namespace lamella
