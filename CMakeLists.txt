@@ -23,13 +23,16 @@ target_include_directories(lamella_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(lamella_core embree PNG::PNG)
 deal_ii_setup_target(lamella_core)
 
-# The same library against deal.II's debug build (assertions on), for the
-# unit tests of the FE core.
+# The FE core (base, mesh, fem) once more against deal.II's debug build
+# (assertions on), for its unit tests. Only those sources: deal.II compiles
+# slowly and the rest is exercised by the Release tests.
 option(LAMELLA_DEBUG_TESTS "Also build the FE unit tests against deal.II's debug library" ON)
 if(LAMELLA_DEBUG_TESTS)
-  add_library(lamella_core_debug SHARED ${LAMELLA_SOURCES})
+  file(GLOB LAMELLA_CORE_SOURCES CONFIGURE_DEPENDS
+    ${CMAKE_SOURCE_DIR}/source/base/*.cc ${CMAKE_SOURCE_DIR}/source/mesh/*.cc
+    ${CMAKE_SOURCE_DIR}/source/fem/*.cc)
+  add_library(lamella_core_debug SHARED ${LAMELLA_CORE_SOURCES})
   target_include_directories(lamella_core_debug PUBLIC ${CMAKE_SOURCE_DIR}/include)
-  target_link_libraries(lamella_core_debug embree PNG::PNG)
   deal_ii_setup_target(lamella_core_debug DEBUG)
 endif()
 

@@ -85,9 +85,9 @@ namespace
     std::ofstream csv(csv_dir + "/flow_icospheres.csv");
     csv << "vertices,solver,ms_per_step,advection_ms,scheme_ms\n";
     std::cout << "icospheres, coupled scheme + semi-Lagrangian, ms per step:\n";
-    for (unsigned int level = 3; level <= 8; ++level)
+    for (const unsigned int f : {8u, 16u, 32u, 64u, 128u, 256u, 320u})
       {
-        const unsigned int vertices = 10 * (1u << (2 * level)) + 2;
+        const unsigned int vertices = 10 * f * f + 2;
         if (vertices > max_vertices)
           break;
         for (const std::string solver : {"direct", "amg", "cg"})
@@ -95,9 +95,9 @@ namespace
             if (solver == "direct" && vertices > 200000)
               continue; // UMFPACK's factorisation alone takes minutes there
             const RunSummary s = run(src + "/prm/sphere_swirl.prm",
-                                     {"Mesh/Icosphere/Refinement level=" + std::to_string(level),
+                                     {"Mesh/Icosphere/Subdivisions=" + std::to_string(f),
                                       "Advection/Method=semi-lagrangian", "Linear solver/Method=" + solver,
-                                      "Simulation/End time=" + number(level >= 7 ? 0.05 : 0.2)});
+                                      "Simulation/End time=" + number(f >= 128 ? 0.05 : 0.2)});
             std::cout << "  " << std::setw(8) << vertices << " " << solver << ": " << std::fixed
                       << std::setprecision(2) << s.ms_per_step.at("film flow") << " ms/step\n";
             csv << vertices << "," << solver << "," << s.ms_per_step.at("film flow") << ","

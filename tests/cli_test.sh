@@ -128,6 +128,12 @@ done
 [ "$(grep -c '<DataSet' "$work/run/capillary_waves_square.pvd")" -eq 3 ] && pass "pvd lists 3 steps" \
   || fail "pvd does not list 3 steps"
 grep -q '"status": "completed"' "$work/run/summary.json" && pass "summary.json: completed" || fail "summary status"
+grep -q 'Name="colour"' "$work/run/capillary_waves_square_00000.vtu" && pass "VTU has the sRGB colour field" \
+  || fail "VTU lacks the colour field"
+grep -q 'Name="velocity_x"' "$work/run/capillary_waves_square_00000.vtu" && pass "VTU has the velocity" \
+  || fail "VTU lacks the velocity"
+n_png=$(ls "$work/run/capillary_waves_square_images/"*.png 2> /dev/null | wc -l)
+[ "$n_png" -eq 2 ] && pass "images every 20 steps and the last: $n_png PNGs" || fail "expected 2 PNGs, found $n_png"
 grep -q '"thickness waves"' "$work/run/summary.json" && pass "summary.json: stage timing" || fail "summary timing"
 [ "$(head -1 "$work/run/diagnostics.csv")" = "step,time,mass_kg,relative_mass_drift,min_thickness_nm,max_thickness_nm,wave_energy,max_speed,l2_error_nm" ] \
   && pass "diagnostics.csv header" || fail "diagnostics.csv header"

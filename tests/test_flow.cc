@@ -278,6 +278,29 @@ namespace
               std::string(e.what()).find("stage 'film flow'") != std::string::npos, 6.3, "diagnosis");
       }
   }
+  /// Constant-rate evaporation (section 3.6) after the flow step: a still,
+  /// uniform film thins by exactly rate x time and loses that mass; a film
+  /// evaporated away stays at zero (never negative).
+  void evaporation()
+  {
+    const auto run = [](double rate) {
+      Simulation sim(newton, {"Simulation/Stages=film flow, evaporation", "Film flow/Gravity=0, 0, 0",
+                              "Evaporation/Rate=" + number(rate), "Simulation/Time step=0.01",
+                              "Simulation/End time=1", "Output/Directory=", "Output/Diagnostics interval=0",
+                              "Output/Progress=false"});
+      return sim.run().final;
+    };
+    const DiagnosticsRow slow = run(10);
+    check("evaporation 10 nm/s for 1 s: thickness 490 nm everywhere",
+          std::abs(slow.min_thickness_nm - 490) < 1e-9 && std::abs(slow.max_thickness_nm - 490) < 1e-9,
+          slow.max_thickness_nm, "490");
+    check("evaporation 10 nm/s for 1 s: 2 % of the mass gone", std::abs(slow.mass_drift - 0.02) < 1e-12,
+          slow.mass_drift, "0.02");
+    const DiagnosticsRow gone = run(600);
+    check("evaporated film stays at zero thickness (to round-off)",
+          std::abs(gone.min_thickness_nm) < 1e-9 && std::abs(gone.max_thickness_nm) < 1e-9,
+          gone.max_thickness_nm, "0");
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -290,7 +313,8 @@ int main(int argc, char **argv)
                         {"draining_transient", draining_transient},
                         {"mass", mass},
                         {"stability", stability},
-                        {"subsonic", subsonic}});
+                        {"subsonic", subsonic},
+                        {"evaporation", evaporation}});
     }
   catch (const std::exception &e)
     {

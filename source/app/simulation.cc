@@ -241,6 +241,9 @@ namespace lamella
     // Blow-up detector: non-finite values, or thickness 100x beyond where
     // it started (no film physics does that within a step).
     const double bound = 100 * initial_max_thickness;
+    // Below zero beyond round-off: a film evaporated to nothing may sit at
+    // -1e-25 m after a solve, which is no rupture.
+    const double floor = -1e-12 * initial_max_thickness;
     for (unsigned int t = 0; t < film.velocity.size(); ++t)
       if (!std::isfinite(film.velocity[t].norm_square()))
         {
@@ -252,7 +255,7 @@ namespace lamella
     for (unsigned int i = 0; i < film.thickness.size(); ++i)
       {
         const double h = film.thickness[i];
-        if (std::isfinite(h) && h >= 0 && h <= bound && std::isfinite(film.thickness_rate[i]))
+        if (std::isfinite(h) && h >= floor && h <= bound && std::isfinite(film.thickness_rate[i]))
           continue;
         std::ostringstream msg;
         const auto &x = film.mesh.vertices[i];

@@ -98,6 +98,9 @@ namespace lamella
       prm.declare_entry("Refinement level", "4", dealii::Patterns::Integer(0, 10),
                         "Level L: each icosahedron edge split into 2^L parts, "
                         "10*4^L+2 vertices (L=4: 2562, L=6: 40962, L=8: 655362).");
+      prm.declare_entry("Subdivisions", "0", dealii::Patterns::Integer(0, 4000),
+                        "If > 0: each icosahedron edge split into this many parts "
+                        "instead (any f, 10 f^2 + 2 vertices; f = 320 gives 1,024,002).");
       prm.leave_subsection();
     }
 
@@ -106,18 +109,19 @@ namespace lamella
       Subsection s(prm, "Icosphere");
       center = dealii::Point<3>(parse_vector(prm, "Center"));
       radius = prm.get_positive("Radius");
-      level  = prm.get_integer("Refinement level");
+      const unsigned int subdivisions = prm.get_integer("Subdivisions");
+      frequency = subdivisions > 0 ? subdivisions : 1u << prm.get_integer("Refinement level");
     }
 
     SurfaceMesh create() const override
     {
-      return icosphere(center, radius, 1u << level);
+      return icosphere(center, radius, frequency);
     }
 
   private:
     dealii::Point<3> center;
-    double           radius = 1;
-    unsigned int     level  = 0;
+    double           radius    = 1;
+    unsigned int     frequency = 1;
   };
 
   /// A mesh file: gmsh .geo (meshed by gmsh) or .msh, or Wavefront .obj.
