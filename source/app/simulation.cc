@@ -153,7 +153,9 @@ namespace lamella
       name     = prm.get("Name");
       dt       = prm.get_positive("Time step");
       end_time = prm.get_positive("End time");
-      steps    = static_cast<unsigned int>(std::ceil(end_time / dt - 1e-9));
+      if (end_time / dt > 1e9)
+        prm.fail("Time step", "End time / Time step asks for more than 1e9 steps");
+      steps = static_cast<unsigned int>(std::ceil(end_time / dt - 1e-9));
       stage_names = prm.get_list("Stages");
       if (stage_names.empty())
         prm.fail("Stages", "a scene needs at least one stage");
