@@ -3,6 +3,8 @@
 // Prints "PASS name: value" or "FAIL name: value" per check; exits non-zero
 // if any check fails.
 
+#include "test_support.h"
+
 #include <lamella/render/interference_colour.h>
 
 #include <algorithm>
@@ -15,24 +17,12 @@ using namespace lamella::render;
 
 namespace
 {
+  using lamella::testing::check;
+  using lamella::testing::failures;
+  using lamella::testing::text;
+
   constexpr double nm = 1e-9;
   constexpr double pi = 3.14159265358979323846;
-
-  int failures = 0;
-
-  void check(const std::string &name, bool ok, const std::string &value)
-  {
-    std::printf("%s %s: %s\n", ok ? "PASS" : "FAIL", name.c_str(), value.c_str());
-    if (!ok)
-      ++failures;
-  }
-
-  std::string text(double x)
-  {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.6g", x);
-    return buffer;
-  }
 
   std::string text(const SRGB &c)
   {
@@ -276,6 +266,6 @@ int main()
   check_thick_films();
   check_angle();
   check_table();
-  std::printf("%d check(s) failed\n", failures);
-  return failures == 0 ? 0 : 1;
+  std::printf("%d check(s) failed\n", failures());
+  return failures() == 0 ? 0 : 1;
 }

@@ -6,6 +6,8 @@
 // ./results); the 640x480 bubble there is a sample of what the renderer
 // makes.
 
+#include "test_support.h"
+
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/parameter_handler.h>
 
@@ -30,25 +32,12 @@ using namespace lamella::render;
 
 namespace
 {
+  using lamella::testing::check;
+  using lamella::testing::failures;
+  using lamella::testing::text;
+
   constexpr double nm = 1e-9;
   constexpr double pi = 3.14159265358979323846;
-
-  int failures = 0;
-
-  void check(const std::string &name, bool ok, const std::string &value)
-  {
-    std::printf("%s %s: %s\n", ok ? "PASS" : "FAIL", name.c_str(), value.c_str());
-    std::fflush(stdout);
-    if (!ok)
-      ++failures;
-  }
-
-  std::string text(double x)
-  {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.4g", x);
-    return buffer;
-  }
 
   std::string text(const LinearRGB &c)
   {
@@ -558,6 +547,6 @@ int main()
     {
       check("no exception", false, e.what());
     }
-  std::printf("%s: %d failed\n", failures ? "FAILED" : "ALL PASSED", failures);
-  return failures ? 1 : 0;
+  std::printf("%s: %d failed\n", failures() ? "FAILED" : "ALL PASSED", failures());
+  return failures() ? 1 : 0;
 }

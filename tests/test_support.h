@@ -33,6 +33,22 @@ namespace lamella::testing
       ++failures();
   }
 
+  inline std::string text(double x)
+  {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.6g", x);
+    return buffer;
+  }
+
+  /// A check whose measured value is best said in words.
+  inline void check(const std::string &name, bool ok, const std::string &value)
+  {
+    std::printf("%s %s: %s\n", ok ? "PASS" : "FAIL", name.c_str(), value.c_str());
+    std::fflush(stdout);
+    if (!ok)
+      ++failures();
+  }
+
   /// Where CSV results go: $LAMELLA_RESULTS_DIR, else ./results.
   inline std::string results_file(const std::string &name)
   {
