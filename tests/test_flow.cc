@@ -21,23 +21,13 @@ namespace
 {
   const std::string newton = std::string(LAMELLA_SOURCE_DIR) + "/prm/newton_pattern.prm";
 
-  std::string number(double x)
-  {
-    std::ostringstream s;
-    s.precision(17);
-    s << x;
-    return s.str();
-  }
-
   /// The scene on a structured vertical rectangle (10 cm, N x N), quiet.
   std::vector<std::string> draining(unsigned int N, std::vector<std::string> more = {})
   {
     std::vector<std::string> o = {"Mesh/Source=rectangle",
-                                  "Mesh/Rectangle/Subdivisions=" + std::to_string(N) + "," + std::to_string(N),
-                                  "Output/Directory=", "Output/Diagnostics interval=0",
-                                  "Output/Progress=false"};
+                                  "Mesh/Rectangle/Subdivisions=" + std::to_string(N) + "," + std::to_string(N)};
     o.insert(o.end(), more.begin(), more.end());
-    return o;
+    return quiet(o);
   }
 
   // The first draining mode about the equilibrium (MODEL.md 4.3), z up,
@@ -162,9 +152,8 @@ namespace
   void mass()
   {
     // 1000 steps of the Newton scene (gmsh mesh, semi-Lagrangian advection).
-    const auto run = [](std::vector<std::string> o) {
-      o.insert(o.end(), {"Output/Directory=", "Output/Diagnostics interval=0", "Output/Progress=false"});
-      Simulation sim(newton, o);
+    const auto run = [](const std::vector<std::string> &o) {
+      Simulation sim(newton, quiet(o));
       return sim.run().final.mass_drift;
     };
     const double coupled = run({"Simulation/Time step=0.001", "Simulation/End time=1"});
@@ -257,9 +246,9 @@ namespace
   {
     const std::string swirl = std::string(LAMELLA_SOURCE_DIR) + "/prm/sphere_swirl.prm";
     const auto run = [&](double W) {
-      Simulation sim(swirl, {"Mesh/Icosphere/Refinement level=4", "Initial conditions/Function constants=R=0.05, W=" + number(W),
-                             "Simulation/End time=3", "Output/Directory=", "Output/Diagnostics interval=0",
-                             "Output/Progress=false"});
+      Simulation sim(swirl, quiet({"Mesh/Icosphere/Refinement level=4",
+                                   "Initial conditions/Function constants=R=0.05, W=" + number(W),
+                                   "Simulation/End time=3"}));
       return sim.run();
     };
     const double c = std::sqrt(1.0 / 1000);
@@ -284,10 +273,9 @@ namespace
   void evaporation()
   {
     const auto run = [](double rate) {
-      Simulation sim(newton, {"Simulation/Stages=film flow, evaporation", "Film flow/Gravity=0, 0, 0",
+      Simulation sim(newton, quiet({"Simulation/Stages=film flow, evaporation", "Film flow/Gravity=0, 0, 0",
                               "Evaporation/Rate=" + number(rate), "Simulation/Time step=0.01",
-                              "Simulation/End time=1", "Output/Directory=", "Output/Diagnostics interval=0",
-                              "Output/Progress=false"});
+                              "Simulation/End time=1"}));
       return sim.run().final;
     };
     const DiagnosticsRow slow = run(10);
@@ -306,19 +294,11 @@ namespace
 int main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
-  try
-    {
-      return run_cases(argc, argv,
-                       {{"draining_equilibrium", draining_equilibrium},
-                        {"draining_transient", draining_transient},
-                        {"mass", mass},
-                        {"stability", stability},
-                        {"subsonic", subsonic},
-                        {"evaporation", evaporation}});
-    }
-  catch (const std::exception &e)
-    {
-      std::cout << "FAIL: unexpected exception: " << e.what() << "\n";
-      return 1;
-    }
+  return run_cases(argc, argv,
+                   {{"draining_equilibrium", draining_equilibrium},
+                    {"draining_transient", draining_transient},
+                    {"mass", mass},
+                    {"stability", stability},
+                    {"subsonic", subsonic},
+                    {"evaporation", evaporation}});
 }

@@ -14,6 +14,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,24 @@ namespace lamella::testing
     std::fflush(stdout);
     if (!ok)
       ++failures();
+  }
+
+  /// A double as a parameter value, without loss.
+  inline std::string number(double x)
+  {
+    std::ostringstream s;
+    s.precision(17);
+    s << x;
+    return s.str();
+  }
+
+  /// Scene overrides plus those of a quiet run: no files, diagnostics only
+  /// at the end, no progress line.
+  inline std::vector<std::string> quiet(std::vector<std::string> overrides)
+  {
+    overrides.insert(overrides.end(), {"Output/Directory=", "Output/Diagnostics interval=0",
+                                       "Output/Progress=false"});
+    return overrides;
   }
 
   /// Where CSV results go: $LAMELLA_RESULTS_DIR, else ./results.
@@ -108,7 +127,8 @@ namespace lamella::testing
     return p;
   }
 
-  /// Runs the cases named on the command line (all when none is named).
+  /// Runs the cases named on the command line (all when none is named). A
+  /// case that throws fails with the exception's message.
   inline int run_cases(int argc, char **argv,
                        const std::vector<std::pair<std::string, std::function<void()>>> &cases)
   {
@@ -120,7 +140,15 @@ namespace lamella::testing
         if (!wanted)
           continue;
         std::cout << "== " << name << std::endl;
-        body();
+        try
+          {
+            body();
+          }
+        catch (const std::exception &e)
+          {
+            std::cout << "FAIL " << name << ": unexpected exception: " << e.what() << "\n";
+            ++failures();
+          }
       }
     std::cout << (failures() ? "FAILED: " : "OK: ") << failures() << " failed check(s)\n";
     return failures() ? 1 : 0;

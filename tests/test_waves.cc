@@ -23,23 +23,6 @@ namespace
   const std::string square = std::string(LAMELLA_SOURCE_DIR) + "/prm/capillary_waves_square.prm";
   const std::string sphere = std::string(LAMELLA_SOURCE_DIR) + "/prm/capillary_waves_sphere.prm";
 
-  std::string number(double x)
-  {
-    std::ostringstream s;
-    s.precision(17);
-    s << x;
-    return s.str();
-  }
-
-  /// Quiet runs: no files, diagnostics only at the end.
-  std::vector<std::string> quiet(std::vector<std::string> overrides)
-  {
-    overrides.push_back("Output/Directory=");
-    overrides.push_back("Output/Diagnostics interval=0");
-    overrides.push_back("Output/Progress=false");
-    return overrides;
-  }
-
   double final_error(const std::string &scene, const std::vector<std::string> &overrides)
   {
     Simulation sim(scene, quiet(overrides));
@@ -241,19 +224,11 @@ namespace
 int main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
-  try
-    {
-      return run_cases(argc, argv,
-                       {{"square_space", square_space},
-                        {"square_fixed_wires", square_fixed_wires},
-                        {"sphere_space", sphere_space},
-                        {"temporal_order", temporal_order},
-                        {"stability", stability},
-                        {"energy_and_mass", energy_and_mass}});
-    }
-  catch (const std::exception &e)
-    {
-      std::cout << "FAIL: unexpected exception: " << e.what() << "\n";
-      return 1;
-    }
+  return run_cases(argc, argv,
+                   {{"square_space", square_space},
+                    {"square_fixed_wires", square_fixed_wires},
+                    {"sphere_space", sphere_space},
+                    {"temporal_order", temporal_order},
+                    {"stability", stability},
+                    {"energy_and_mass", energy_and_mass}});
 }
