@@ -41,7 +41,8 @@ add_executable(test_interference_colour interference_colour_test.cc)
 target_link_libraries(test_interference_colour lamella_core)
 deal_ii_setup_target(test_interference_colour)
 add_test(NAME interference_colour COMMAND test_interference_colour)
-lamella_test_program(test_flow draining_equilibrium draining_transient mass stability subsonic evaporation)
+lamella_test_program(test_flow draining_equilibrium draining_transient mass stability subsonic evaporation
+  strong_drag thin_film solver_tolerance split_wave_velocity)
 
 add_executable(test_render render_test.cc)
 target_link_libraries(test_render lamella_core)

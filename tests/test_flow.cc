@@ -11,7 +11,10 @@
 
 #include "test_support.h"
 
+#include <deal.II/base/function_parser.h>
+
 #include <chrono>
+#include <cmath>
 #include <sstream>
 
 using namespace lamella;
@@ -289,6 +292,190 @@ namespace
           std::abs(gone.min_thickness_nm) < 1e-9 && std::abs(gone.max_thickness_nm) < 1e-9,
           gone.max_thickness_nm, "0");
   }
+
+  /// Final thickness [m] of a quiet run of the Newton scene.
+  Vector final_thickness(const std::vector<std::string> &overrides)
+  {
+    Simulation sim(newton, quiet(overrides));
+    sim.run();
+    return sim.state().thickness;
+  }
+
+  /// RMS over the surface (lumped mass) of a vertex field, in nm.
+  double rms_nm(const SurfaceFEM &fem, const Vector &v)
+  {
+    double sum = 0;
+    for (unsigned int i = 0; i < v.size(); ++i)
+      sum += fem.lumped_mass()[i] * v[i] * v[i];
+    return 1e9 * std::sqrt(sum / fem.total_area());
+  }
+
+  /// Strong drag (gamma dt >> 1): the flux must use the damped velocity, so
+  /// the film follows the Smoluchowski limit dh/dt = (c^2/gamma) h'' -
+  /// (g/gamma) h' (MODEL.md 4.3) whatever the step. The first mode's
+  /// amplitude decays as the overdamped oscillator a'' + gamma a' + lambda a
+  /// = 0; the linear response (run with the mode minus run without it)
+  /// cancels the mesh's equilibrium error and is compared with it.
+  void strong_drag()
+  {
+    const double gamma = 1000, eps = 5, end = 1;
+    const auto   overrides = [&](double e, double dt) {
+      auto o = draining(16, transient(gamma, e));
+      o.insert(o.end(), {"Simulation/End time=" + number(end), "Simulation/Time step=" + number(dt)});
+      return o;
+    };
+    const Simulation probe(newton, draining(16));
+    const SurfaceFEM &fem = *probe.state().fem;
+    // phi_1 [nm per nm of amplitude] and the exact amplitude at t = end.
+    dealii::FunctionParser<3> phi(1);
+    phi.initialize("x,y,z", phi1, {{"g", 9.81}, {"L", 0.1}, {"c", std::sqrt(294.3 / 1000)}, {"pi", M_PI}});
+    const double c2 = 294.3 / 1000, k = M_PI / 0.1, g = 9.81;
+    const double lambda = c2 * k * k + g * g / (4 * c2);
+    const double root = std::sqrt(gamma * gamma / 4 - lambda);
+    const double s1 = -gamma / 2 + root, s2 = -gamma / 2 - root;
+    const double a  = (s2 * std::exp(s1 * end) - s1 * std::exp(s2 * end)) / (s2 - s1);
+    Vector       exact(fem.n_dofs());
+    fem.interpolate(phi, exact);
+    exact *= 1e-9 * eps * a;
+    std::cout << "  first-mode amplitude after " << end << " s: exact " << a << " (Smoluchowski "
+              << std::exp(-lambda / gamma * end) << ")\n";
+
+    std::vector<double> dts, errors, amplitudes;
+    for (const double dt : {0.1, 0.01, 0.001})
+      {
+        Vector response = final_thickness(overrides(eps, dt));
+        response -= final_thickness(overrides(0, dt));
+        double projection = 0, norm = 0;
+        for (unsigned int i = 0; i < response.size(); ++i)
+          {
+            projection += fem.lumped_mass()[i] * response[i] * exact[i];
+            norm += fem.lumped_mass()[i] * exact[i] * exact[i];
+          }
+        amplitudes.push_back(a * projection / norm);
+        response -= exact;
+        dts.push_back(dt);
+        errors.push_back(rms_nm(fem, response) / rms_nm(fem, exact));
+      }
+    convergence_table("Strong drag (gamma = 1000/s), first mode after 1 s on 16x16: relative RMS error of the linear "
+                      "response vs the overdamped exact one",
+                      "strong_drag.csv", "dt", dts, errors, {{"measured_amplitude", amplitudes}},
+                      "relative_error");
+    for (unsigned int k = 0; k < dts.size(); ++k)
+      check("strong drag, gamma dt = " + number(gamma * dts[k]) + ": mode decay matches the exact one",
+            errors[k] < 0.03, errors[k], "< 3 % of the response");
+    // Implicit Euler's own error at dt = 0.1 s: (1 + lambda dt/gamma)^-10
+    // vs exp(-lambda t/gamma), 0.8 % of the amplitude.
+    check("strong drag: the decay does not depend on dt (gamma dt = 100 vs 1)",
+          std::abs(amplitudes[0] - amplitudes[2]) < 0.02 * a, std::abs(amplitudes[0] - amplitudes[2]) / a,
+          "< 2 % of the amplitude");
+
+    // The defect as a user met it: uniform start, gamma = 1e4, no advection,
+    // t = 0.5 s; the thickness range must not depend on dt.
+    const auto range = [](double dt) {
+      Simulation sim(newton, quiet({"Film flow/Damping rate=1e4", "Advection/Method=none",
+                                    "Simulation/End time=0.5", "Simulation/Time step=" + number(dt)}));
+      const auto s = sim.run();
+      return std::make_pair(s.final.min_thickness_nm, s.final.max_thickness_nm);
+    };
+    const auto coarse = range(5e-3), fine = range(5e-5);
+    std::cout << "  Newton scene, gamma = 1e4, t = 0.5 s: " << coarse.first << ".." << coarse.second
+              << " nm at dt = 5e-3, " << fine.first << ".." << fine.second << " nm at dt = 5e-5\n";
+    check("strong drag on the Newton scene: thickness range independent of dt",
+          std::abs(coarse.first - fine.first) < 2 && std::abs(coarse.second - fine.second) < 2,
+          std::max(std::abs(coarse.first - fine.first), std::abs(coarse.second - fine.second)), "< 2 nm");
+  }
+
+  /// The model is scale-free in h: the Newton scene at 5 nm is the 500 nm
+  /// one scaled by 1/100 (no hidden floor stops or bends it).
+  void thin_film()
+  {
+    const auto run = [](double H) {
+      Simulation sim(newton, quiet({"Initial conditions/Function constants=H=" + number(H) + ", L=0.1, g=9.81"}));
+      return sim.run();
+    };
+    const RunSummary thick = run(500), thin = run(5), thinner = run(0.05);
+    check("a 5 nm film completes the Newton scene", thin.steps == thick.steps, thin.steps, "all steps");
+    const double ratio = thin.final.l2_error_nm / thick.final.l2_error_nm;
+    check("5 nm vs 500 nm: error scales with the thickness", std::abs(ratio - 0.01) < 1e-8, ratio, "0.01");
+    const double range = thinner.final.min_thickness_nm / thick.final.min_thickness_nm;
+    check("0.05 nm vs 500 nm: minimum thickness scales too", std::abs(range - 1e-4) < 1e-12, range, "1e-4");
+  }
+
+  /// An iterative solve's tolerance is relative to the step's change: the
+  /// default reproduces the direct solve, the iterations and residual are
+  /// reported, and a tolerance too loose to conserve mass by itself stops
+  /// the run with a diagnosis instead of being papered over.
+  void solver_tolerance()
+  {
+    const std::vector<std::string> base = {"Simulation/End time=0.5"};
+    const Vector direct = final_thickness(base);
+    for (const std::string method : {"cg", "amg"})
+      {
+        auto o = base;
+        o.push_back("Linear solver/Method=" + method);
+        Simulation sim(newton, quiet(o));
+        const RunSummary s = sim.run();
+        Vector difference = sim.state().thickness;
+        difference -= direct;
+        const double relative = difference.linfty_norm() / direct.linfty_norm();
+        check(method + " (default tolerance) matches the direct solve", relative < 1e-9, relative, "< 1e-9");
+        check(method + ": iterations and residual reported",
+              s.final.solver_iterations > 0 && s.final.solver_residual <= 1e-10 && s.final.mass_fixup < 1e-12,
+              std::to_string(s.final.solver_iterations) + " iterations, residual " + text(s.final.solver_residual) +
+                ", mass fix-up " + text(s.final.mass_fixup) +
+                " (expected > 0, <= 1e-10, < 1e-12)");
+      }
+    try
+      {
+        final_thickness({"Linear solver/Method=cg", "Linear solver/Tolerance=0.9"});
+        check("cg with Tolerance 0.9 stops with a diagnosis", false, "it completed");
+      }
+    catch (const NumericalBreakdown &e)
+      {
+        const std::string what = e.what();
+        std::cout << "  message: " << what << "\n";
+        check("cg with Tolerance 0.9 stops with a diagnosis naming the tolerance",
+              what.find("Tolerance") != std::string::npos && what.find("stage 'film flow'") != std::string::npos,
+              "diagnosis");
+      }
+  }
+
+  /// The split scheme's projection makes the velocity carry the thickness
+  /// rate, div(h u) = -h' (eq. 28): for the standing mode h0 + eps cos(kx)
+  /// cos(wt) that is u_x = (eps c / h0) sin(kx) sin(wt), the same velocity
+  /// as the linear coupled dynamics. Compared at a quarter period.
+  void split_wave_velocity()
+  {
+    const double L = 0.1, h0 = 500, eps = 5, c = std::sqrt(294.3 / 1000), k = M_PI / L;
+    const double quarter = 0.5 * M_PI / (c * k);
+    for (const std::string scheme : {"split", "coupled"})
+      {
+        const double dt = quarter / 400;
+        Simulation sim(newton, draining(32, {"Film flow/Scheme=" + scheme, "Film flow/Gravity=0, 0, 0",
+                                             "Film flow/Damping rate=0", "Advection/Method=none",
+                                             "Split scheme/Wave integrator=crank nicolson",
+                                             "Initial conditions/Thickness=500+5*cos(pi*x/0.1)",
+                                             "Simulation/Time step=" + number(dt),
+                                             "Simulation/End time=" + number(quarter)}));
+        sim.run();
+        const auto &state = sim.state();
+        double error = 0, norm = 0;
+        for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
+          {
+            const auto &v = state.mesh.triangles[t];
+            const double x = (state.mesh.vertices[v[0]][0] + state.mesh.vertices[v[1]][0] +
+                              state.mesh.vertices[v[2]][0]) / 3;
+            const double exact = eps * c / h0 * std::sin(k * x) * std::sin(c * k * state.time);
+            Tangent      difference = state.velocity[t];
+            difference[0] -= exact;
+            error += state.fem->cell_areas()[t] * difference.norm_square();
+            norm += state.fem->cell_areas()[t] * exact * exact;
+          }
+        const double relative = std::sqrt(error / norm);
+        check(scheme + ": velocity of the standing wave at a quarter period vs exact", relative < 0.05, relative,
+              "< 5 % (relative RMS)");
+      }
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -300,5 +487,9 @@ int main(int argc, char **argv)
                     {"mass", mass},
                     {"stability", stability},
                     {"subsonic", subsonic},
-                    {"evaporation", evaporation}});
+                    {"evaporation", evaporation},
+                    {"strong_drag", strong_drag},
+                    {"thin_film", thin_film},
+                    {"solver_tolerance", solver_tolerance},
+                    {"split_wave_velocity", split_wave_velocity}});
 }

@@ -58,7 +58,10 @@ namespace lamella
         << ", \"max_thickness_nm\": " << json_number(r.max_thickness_nm)
         << ", \"wave_energy\": " << json_number(r.wave_energy)
         << ", \"max_speed\": " << json_number(r.max_speed) << ", \"l2_error_nm\": "
-        << (r.l2_error_nm >= 0 ? json_number(r.l2_error_nm) : "null") << "}";
+        << (r.l2_error_nm >= 0 ? json_number(r.l2_error_nm) : "null")
+        << ", \"solver_iterations\": " << r.solver_iterations
+        << ", \"solver_residual\": " << json_number(r.solver_residual)
+        << ", \"mass_fixup\": " << json_number(r.mass_fixup) << "}";
       return s.str();
     }
 
@@ -238,6 +241,14 @@ namespace lamella
     }
   }
 
+  std::string Simulation::where(const std::string &stage) const
+  {
+    std::ostringstream msg;
+    msg << "step " << film.step + 1 << " (t = " << film.time << " -> " << film.time + dt
+        << " s), stage '" << stage << "': ";
+    return msg.str();
+  }
+
   void Simulation::check_finite(const std::string &stage) const
   {
     // Blow-up detector: non-finite values, or thickness 100x beyond where
@@ -249,10 +260,8 @@ namespace lamella
     for (unsigned int t = 0; t < film.velocity.size(); ++t)
       if (!std::isfinite(film.velocity[t].norm_square()))
         {
-          std::ostringstream msg;
-          msg << "step " << film.step + 1 << " (t = " << film.time << " -> " << film.time + dt
-              << " s), stage '" << stage << "': the velocity became non-finite in triangle " << t;
-          throw NumericalBreakdown(msg.str());
+          throw NumericalBreakdown(where(stage) + "the velocity became non-finite in triangle " +
+                                   std::to_string(t));
         }
     for (unsigned int i = 0; i < film.thickness.size(); ++i)
       {
@@ -261,19 +270,16 @@ namespace lamella
           continue;
         std::ostringstream msg;
         const auto &x = film.mesh.vertices[i];
-        msg << "step " << film.step + 1 << " (t = " << film.time << " -> " << film.time + dt
-            << " s), stage '" << stage
-            << "': "
+        msg << where(stage)
             << (!std::isfinite(h) ? "thickness became non-finite"
-                : h < 0           ? "thickness became negative (the film would rupture; "
-                                    "bursting is not modelled yet)"
+                : h < 0           ? "thickness became negative"
                                   : "thickness left its physical range")
             << " (h = " << 1e9 * h << " nm at vertex " << i << ", (" << x[0] << ", "
             << x[1] << ", " << x[2] << "); initial max " << 1e9 * initial_max_thickness
             << " nm)";
         for (const auto &s : stages)
-          if (!s->diagnose(dt).empty())
-            msg << "; " << s->diagnose(dt);
+          if (const std::string note = s->diagnose(film, dt); !note.empty())
+            msg << "; " << note;
         throw NumericalBreakdown(msg.str());
       }
   }
@@ -340,10 +346,18 @@ namespace lamella
       {
         for (unsigned int n = 1; n <= steps; ++n)
           {
+            film.report = StepReport();
             for (unsigned int k = 0; k < stages.size(); ++k)
               {
                 dealii::TimerOutput::Scope scope(timer, stage_names[k]);
-                stages[k]->advance(film, dt);
+                try
+                  {
+                    stages[k]->advance(film, dt);
+                  }
+                catch (const NumericalBreakdown &e)
+                  {
+                    throw NumericalBreakdown(where(stage_names[k]) + e.what());
+                  }
                 check_finite(stage_names[k]);
               }
             film.step = n;

@@ -4,6 +4,9 @@
 #include <lamella/base/errors.h>
 #include <lamella/fem/linear_solver.h>
 
+#include <cmath>
+#include <sstream>
+
 namespace lamella
 {
   void LinearSolverSettings::declare_parameters(dealii::ParameterHandler &prm)
@@ -17,9 +20,13 @@ namespace lamella
                       "preconditioner, started from the previous solution: the "
                       "fastest when the system is mass-dominated (c dt much smaller "
                       "than the mesh size); slow for Poisson-like systems.");
-    prm.declare_entry("Tolerance", "1e-12", dealii::Patterns::Double(0, 1),
-                      "CG stopping criterion: residual norm relative to the right "
-                      "hand side's.");
+    prm.declare_entry("Tolerance", "1e-10", dealii::Patterns::Double(0, 1),
+                      "CG stopping criterion: residual norm relative to the initial "
+                      "residual (that of the previous step's solution), i.e. to the "
+                      "change the step makes. The iterations and final residual are "
+                      "in diagnostics.csv. The coupled scheme stops the run when the "
+                      "residual would change the film mass by more than 1e-9 per step "
+                      "(its mass correction is for round-off only).");
     prm.declare_entry("Max iterations", "1000", dealii::Patterns::Integer(1),
                       "CG gives up (and the run stops) after this many iterations.");
     prm.leave_subsection();
@@ -68,24 +75,45 @@ namespace lamella
     if (direct)
       {
         direct->vmult(x, b);
+        iterations        = 1;
+        relative_residual = 0;
         return 1;
       }
-    dealii::SolverControl control(settings.max_iterations,
-                                  settings.tolerance * b.l2_norm(), false, false);
+    residual.reinit(b.size(), true);
+    matrix->vmult(residual, x);
+    residual.sadd(-1., 1., b);
+    const double initial = residual.l2_norm();
+    iterations           = 0;
+    relative_residual    = 0;
+    if (!(initial > 0))
+      {
+        if (!std::isfinite(initial))
+          throw NumericalBreakdown("linear solver: the right-hand side is not finite");
+        return 0;
+      }
+    increment.reinit(b.size());
+    dealii::SolverControl control(settings.max_iterations, settings.tolerance * initial, false,
+                                  false);
     dealii::SolverCG<dealii::Vector<double>> cg(control);
     try
       {
         if (jacobi)
-          cg.solve(*matrix, x, b, *jacobi);
+          cg.solve(*matrix, increment, residual, *jacobi);
         else
-          cg.solve(*matrix, x, b, *amg);
+          cg.solve(*matrix, increment, residual, *amg);
       }
     catch (const dealii::SolverControl::NoConvergence &exc)
       {
-        throw NumericalBreakdown("linear solver: CG (" + settings.method + ") did not converge in " +
-                                 std::to_string(exc.last_step) + " iterations (residual " +
-                                 std::to_string(exc.last_residual) + ")");
+        std::ostringstream msg;
+        msg << "linear solver: CG (" << settings.method << ") did not converge in "
+            << exc.last_step << " iterations (residual " << exc.last_residual / initial
+            << " of the initial one, tolerance " << settings.tolerance
+            << "); raise Linear solver/Max iterations or use Method = direct";
+        throw NumericalBreakdown(msg.str());
       }
-    return control.last_step();
+    x += increment;
+    iterations        = control.last_step();
+    relative_residual = control.last_value() / initial;
+    return iterations;
   }
 } // namespace lamella

@@ -33,6 +33,9 @@ namespace lamella
     row.max_thickness_nm = 1e9 * *range.second;
     row.wave_energy = wave_energy(*state.fem, state.material.wave_speed_squared(),
                                   state.thickness, state.thickness_rate);
+    row.solver_iterations = state.report.solver_iterations;
+    row.solver_residual   = state.report.solver_residual;
+    row.mass_fixup        = state.report.mass_fixup;
     for (const auto &u : state.velocity)
       row.max_speed = std::max(row.max_speed, u.norm());
     if (exact)
@@ -48,7 +51,8 @@ namespace lamella
   {
     csv.open(file_name);
     csv << "step,time,mass_kg,relative_mass_drift,min_thickness_nm,max_thickness_nm,"
-           "wave_energy,max_speed,l2_error_nm\n";
+           "wave_energy,max_speed,l2_error_nm,solver_iterations,solver_residual,"
+           "mass_fixup\n";
   }
 
   void Diagnostics::append(const DiagnosticsRow &r)
@@ -60,6 +64,8 @@ namespace lamella
         << r.wave_energy << ',' << r.max_speed << ',';
     if (r.l2_error_nm >= 0)
       csv << r.l2_error_nm;
-    csv << '\n';
+    // Flushed: a killed run keeps every row it made.
+    csv << ',' << r.solver_iterations << ',' << r.solver_residual << ',' << r.mass_fixup
+        << std::endl;
   }
 } // namespace lamella

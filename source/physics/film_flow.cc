@@ -4,6 +4,8 @@
 #include <lamella/physics/film_flow.h>
 
 #include <chrono>
+#include <cmath>
+#include <sstream>
 #include <limits>
 
 namespace lamella
@@ -121,10 +123,30 @@ namespace lamella
     lap("scheme " + scheme_name);
   }
 
-  std::string FilmFlow::diagnose(double dt) const
+  std::string FilmFlow::diagnose(const FilmState &state, double dt) const
   {
-    return scheme ? stability_note(dt, scheme->stability_limit(), "the '" + scheme_name + "' scheme")
-                  : "";
+    if (!scheme)
+      return "";
+    std::string note = stability_note(dt, scheme->stability_limit(), "the '" + scheme_name + "' scheme");
+    // The thickness flux is explicit: it fails when the flow crosses more
+    // than a cell per step (Courant number) or outruns the thickness waves
+    // (Mach number |u|/c > sqrt(2), doc/flow.md).
+    const SurfaceFEM &fem = *state.fem;
+    double courant = 0, speed = 0;
+    for (unsigned int t = 0; t < fem.n_cells(); ++t)
+      {
+        const double u = state.velocity[t].norm();
+        speed          = std::max(speed, u);
+        courant        = std::max(courant, u * dt / std::sqrt(fem.cell_areas()[t]));
+      }
+    const double mach = speed / std::sqrt(state.material.wave_speed_squared());
+    std::ostringstream msg;
+    msg << "flow before the step: Courant number " << courant << ", Mach number " << mach;
+    if (mach > std::sqrt(2.))
+      msg << " (supersonic: the explicit thickness flux is unstable above Mach ~1.4)";
+    else if (courant > 0.5)
+      msg << " (the step moves the film by a cell or more: use a smaller time step)";
+    return (note.empty() ? "" : note + "; ") + msg.str();
   }
 
   LAMELLA_REGISTER(Stage, FilmFlow, "film flow",

@@ -71,14 +71,13 @@ namespace lamella
       velocity[t] = Tangent();
   }
 
-  void triangle_thickness(const SurfaceFEM &fem, const Vector &h, double floor,
-                          std::vector<double> &h_T)
+  void triangle_thickness(const SurfaceFEM &fem, const Vector &h, std::vector<double> &h_T)
   {
     h_T.resize(fem.n_cells());
     for (unsigned int t = 0; t < fem.n_cells(); ++t)
       {
         const auto &v = fem.cell_dofs(t);
-        h_T[t] = std::max(floor, (h[v[0]] + h[v[1]] + h[v[2]]) / 3);
+        h_T[t] = (h[v[0]] + h[v[1]] + h[v[2]]) / 3;
       }
   }
 

@@ -4,12 +4,14 @@
 #include <lamella/physics/film_flow.h>
 #include <lamella/physics/thickness_waves.h>
 
+#include <cmath>
+
 namespace lamella
 {
   /// The paper's Algorithms 2-3 as written. After advection and forces:
   /// solve the Poisson problem of eq. 28 with the thickness rate as dh/dt,
-  ///   (dt/rho) K P = -M_L h' - D(h_T u~),
-  /// correct u+ = u~ - dt/(rho h_T) G P; advect h and h' with the same
+  ///   (dt/rho) K P = -M_L h' / d - D(h_T u~),   d = 1/(1 + gamma dt),
+  /// correct u+ = d (u~ - dt/(rho h_T) G P) (so D(h_T u+) = -M_L h'); advect h and h' with the same
   /// traces; explicit wave step h' += dt c^2 M^-1(-K h), h += dt h'; then
   /// scale h per connected component back to the mass it had before the
   /// step (section 3.5). K is singular on each component (Neumann or closed
@@ -79,13 +81,16 @@ namespace lamella
       const auto mass_before = component_masses(state, component, n_components);
 
       // Projection (Algorithm 2, step 2).
-      triangle_thickness(fem, state.thickness, context.thickness_floor, h_T);
+      triangle_thickness(fem, state.thickness, h_T);
       flux.resize(fem.n_cells());
       for (unsigned int t = 0; t < fem.n_cells(); ++t)
         flux[t] = h_T[t] * state.velocity[t];
       fem.divergence(flux, divergence);
+      // The drag factor d = 1/(1 + gamma dt) scales the corrected velocity,
+      // so P is solved for the damped one: div(h u+) = -h' exactly.
+      const double drag = 1 / (1 + context.damping * dt);
       for (unsigned int i = 0; i < fem.n_dofs(); ++i)
-        rhs[i] = -fem.lumped_mass()[i] * state.thickness_rate[i] - divergence[i];
+        rhs[i] = -fem.lumped_mass()[i] * state.thickness_rate[i] / drag - divergence[i];
       std::vector<double> mean(n_components, 0.);
       for (unsigned int i = 0; i < fem.n_dofs(); ++i)
         mean[component[i]] += rhs[i];
@@ -94,10 +99,12 @@ namespace lamella
       for (const unsigned int p : pinned)
         rhs[p] = 0;
       solver.solve(rhs, state.pressure);
+      state.report.add_solve(solver.last_iterations(), solver.last_relative_residual());
       fem.gradient(state.pressure, gradient);
-      const double drag = 1 / (1 + context.damping * dt);
       for (unsigned int t = 0; t < fem.n_cells(); ++t)
-        state.velocity[t] = drag * (state.velocity[t] - (dt / (rho * h_T[t])) * gradient[t]);
+        // A triangle without liquid carries no flow.
+        state.velocity[t] = h_T[t] > 0 ? drag * (state.velocity[t] - (dt / (rho * h_T[t])) * gradient[t])
+                                       : Tangent();
 
       // Thickness (Algorithm 3): advect h and h' with this step's traces,
       // then the wave step.
@@ -109,12 +116,17 @@ namespace lamella
           state.thickness_rate.swap(advected);
         }
       waves->step(state.thickness, state.thickness_rate);
+      const auto [iterations, residual] = waves->last_solve();
+      state.report.add_solve(iterations, residual);
 
       if (!mass_correction)
         return;
       const auto mass_after = component_masses(state, component, n_components);
+      for (unsigned int c = 0; c < n_components; ++c)
+        state.report.mass_fixup =
+          std::max(state.report.mass_fixup, std::abs(mass_before[c] / mass_after[c] - 1));
       for (unsigned int i = 0; i < fem.n_dofs(); ++i)
-          state.thickness[i] *= mass_before[component[i]] / mass_after[component[i]];
+        state.thickness[i] *= mass_before[component[i]] / mass_after[component[i]];
     }
 
     double stability_limit() const override { return waves->stability_limit(); }

@@ -136,6 +136,11 @@ namespace lamella
         return std::numeric_limits<double>::infinity();
       }
 
+      std::pair<unsigned int, double> last_solve() const override
+      {
+        return {solver.last_iterations(), solver.last_relative_residual()};
+      }
+
     private:
       const SurfaceFEM            *fem = nullptr;
       double                       c2 = 0, dt = 0;
@@ -242,9 +247,11 @@ namespace lamella
   void ThicknessWaves::advance(FilmState &state, double)
   {
     integrator->step(state.thickness, state.thickness_rate);
+    const auto [iterations, residual] = integrator->last_solve();
+    state.report.add_solve(iterations, residual);
   }
 
-  std::string ThicknessWaves::diagnose(double dt) const
+  std::string ThicknessWaves::diagnose(const FilmState &, double dt) const
   {
     return integrator ? stability_note(dt, integrator->stability_limit(),
                                        "the explicit wave step (2/(c sqrt(lambda_max)))")

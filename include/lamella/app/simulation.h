@@ -50,6 +50,8 @@ namespace lamella
   private:
     void setup_initial_fields(Parameters &prm);
     void check_finite(const std::string &stage) const;
+    /// "step N (t = a -> b s), stage 'S': " for a message about this step.
+    std::string where(const std::string &stage) const;
     void write_summary(const RunSummary &summary) const;
 
     dealii::ParameterHandler handler;

@@ -20,7 +20,7 @@ namespace lamella
   struct LinearSolverSettings
   {
     std::string  method         = "direct";
-    double       tolerance      = 1e-12;
+    double       tolerance      = 1e-10;
     unsigned int max_iterations = 1000;
 
     static void declare_parameters(dealii::ParameterHandler &prm);
@@ -33,11 +33,20 @@ namespace lamella
     /// Factors or builds the preconditioner; @p matrix must outlive this.
     void initialize(const dealii::SparseMatrix<double> &matrix,
                     const LinearSolverSettings &settings);
-    /// Solves A x = b; x is the initial guess for CG. Returns iterations (1
-    /// for the direct solver). Throws NumericalBreakdown if CG fails.
+    /// Solves A x = b; x is the initial guess for CG. CG solves for the
+    /// increment, A d = b - A x, to a tolerance relative to that initial
+    /// residual (not to b: a step changes x by little, and a tolerance
+    /// relative to b would let CG stop before x moves at all). Returns the
+    /// iterations (1 for the direct solver). Throws NumericalBreakdown if
+    /// CG does not converge.
     unsigned int solve(const dealii::Vector<double> &b, dealii::Vector<double> &x) const;
 
     const std::string &method() const { return settings.method; }
+
+    /// Of the last solve(): iterations and final residual relative to the
+    /// initial one (0 for the direct solver).
+    unsigned int last_iterations() const { return iterations; }
+    double       last_relative_residual() const { return relative_residual; }
 
   private:
     const dealii::SparseMatrix<double>                      *matrix = nullptr;
@@ -45,5 +54,8 @@ namespace lamella
     std::unique_ptr<dealii::SparseDirectUMFPACK>             direct;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
     std::unique_ptr<dealii::PreconditionJacobi<dealii::SparseMatrix<double>>> jacobi;
+    mutable dealii::Vector<double> residual, increment;
+    mutable unsigned int           iterations        = 0;
+    mutable double                 relative_residual = 0;
   };
 } // namespace lamella

@@ -21,6 +21,12 @@ namespace lamella
     double       wave_energy = 0; ///< 1/2 (h'^T M h' + c^2 h^T K h) [m^4/s^2]
     double       max_speed = 0;    ///< max |u| over triangles [m/s]
     double       l2_error_nm = -1; ///< RMS of h - h_exact over the surface; -1: none
+    /// Of the step's linear solves (FilmState::StepReport): most CG
+    /// iterations, largest final residual relative to the initial one, and
+    /// the largest relative mass correction a scheme applied.
+    unsigned int solver_iterations = 0;
+    double       solver_residual   = 0;
+    double       mass_fixup        = 0;
   };
 
   /// Film mass per connected component (the quantity the physics must

@@ -25,8 +25,6 @@ namespace lamella
     /// correction, u+ = (u~ - dt grad(P)/(rho h)) / (1 + gamma dt), so the
     /// discrete equilibrium does not depend on dt.
     double                                    damping = 0;
-    /// Floor of h_T where the schemes divide by it [m].
-    double                                    thickness_floor = 1e-9;
   };
 
   /// A thickness/flow scheme (MODEL.md section 3). Given the advected,
@@ -53,7 +51,7 @@ namespace lamella
     void        parse_parameters(Parameters &prm) override;
     void        initialize(FilmState &state, double dt) override;
     void        advance(FilmState &state, double dt) override;
-    std::string diagnose(double dt) const override;
+    std::string diagnose(const FilmState &state, double dt) const override;
     std::map<std::string, double> part_timings() const override { return seconds; }
 
   private:

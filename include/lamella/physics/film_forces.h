@@ -30,10 +30,9 @@ namespace lamella
     std::vector<unsigned int>                     corners;
   };
 
-  /// Mean thickness of each triangle (h_T), floored to keep 1/h_T finite
-  /// where a film has thinned to nothing.
-  void triangle_thickness(const SurfaceFEM &fem, const Vector &h, double floor,
-                          std::vector<double> &h_T);
+  /// Mean thickness of each triangle (h_T). No floor: the model is
+  /// scale-free in h, and thinness is for bursting to decide.
+  void triangle_thickness(const SurfaceFEM &fem, const Vector &h, std::vector<double> &h_T);
 
   /// Vertex -> connected film component, and the film mass of each.
   std::vector<unsigned int> vertex_components(const SurfaceMesh &mesh, unsigned int &n);

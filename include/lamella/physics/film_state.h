@@ -3,6 +3,7 @@
 #include <lamella/fem/surface_fem.h>
 #include <lamella/mesh/surface_mesh.h>
 
+#include <algorithm>
 #include <memory>
 
 namespace lamella
@@ -15,6 +16,23 @@ namespace lamella
     double flow_tension    = 0.025; ///< sigma_f [N/m], drives thickness waves
     /// c^2 = sigma_f / rho: the squared speed of thickness waves (eq. 24).
     double wave_speed_squared() const { return flow_tension / density; }
+  };
+
+  /// What the solves of the last step did, for diagnostics.csv: the most
+  /// iterations and the largest final residual (relative to the initial
+  /// one) over the step's solves, and the largest relative mass round-off
+  /// correction a scheme applied.
+  struct StepReport
+  {
+    unsigned int solver_iterations = 0;
+    double       solver_residual   = 0;
+    double       mass_fixup        = 0;
+
+    void add_solve(unsigned int iterations, double relative_residual)
+    {
+      solver_iterations = std::max(solver_iterations, iterations);
+      solver_residual   = std::max(solver_residual, relative_residual);
+    }
   };
 
   /// Everything a time step reads and writes. The mesh is the model's own;
@@ -31,5 +49,6 @@ namespace lamella
     Vector               pressure;       ///< integrated pressure P [Pa m], P1 (split scheme)
     double       time = 0;
     unsigned int step = 0;
+    StepReport   report; ///< of the last step; reset by the time loop
   };
 } // namespace lamella

@@ -22,8 +22,9 @@ namespace lamella
     /// Once per mesh and time step size: factor, precompute, check limits.
     virtual void initialize(FilmState &state, double dt) = 0;
     virtual void advance(FilmState &state, double dt) = 0;
-    /// A sentence that helps explain a blow-up (e.g. a stability limit).
-    virtual std::string diagnose(double /*dt*/) const { return ""; }
+    /// A sentence that helps explain a blow-up in @p state (the last valid
+    /// one): a stability limit, a Courant or Mach number.
+    virtual std::string diagnose(const FilmState & /*state*/, double /*dt*/) const { return ""; }
     /// Wall seconds spent in the stage's parts so far (for the per-stage
     /// breakdown in summary.json); empty if it has none.
     virtual std::map<std::string, double> part_timings() const { return {}; }

@@ -24,6 +24,8 @@ namespace lamella
     virtual void step(Vector &h, Vector &rate) = 0;
     /// Largest stable step, or +inf for an unconditionally stable method.
     virtual double stability_limit() const = 0;
+    /// Iterations and relative residual of the last step's solve (none: 0).
+    virtual std::pair<unsigned int, double> last_solve() const { return {0, 0.}; }
   };
 
   /// E = 1/2 (h'^T M h' + c^2 h^T K h), conserved by the exact dynamics.
@@ -44,7 +46,7 @@ namespace lamella
     void        parse_parameters(Parameters &prm) override;
     void        initialize(FilmState &state, double dt) override;
     void        advance(FilmState &state, double dt) override;
-    std::string diagnose(double dt) const override;
+    std::string diagnose(const FilmState &state, double dt) const override;
 
   private:
     std::string                             integrator_name;
