@@ -14,13 +14,17 @@ endif()
 file(GLOB_RECURSE LAMELLA_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/source/*.cc)
 list(FILTER LAMELLA_SOURCES EXCLUDE REGEX "source/app/main\\.cc$")
-# Images: Embree casts the rays, libpng writes them.
+# Images: Embree casts the rays, libpng writes them. Meshes: gmsh's C++ API
+# (Debian's libgmsh-dev has no CMake package).
 find_package(embree 3 REQUIRED)
 find_package(PNG REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 
 add_library(lamella_core SHARED ${LAMELLA_SOURCES})
 target_include_directories(lamella_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(lamella_core embree PNG::PNG)
+target_include_directories(lamella_core SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
+target_link_libraries(lamella_core embree PNG::PNG ${GMSH_LIBRARY})
 deal_ii_setup_target(lamella_core)
 
 # The FE core (base, mesh, fem) once more against deal.II's debug build
@@ -33,6 +37,8 @@ if(LAMELLA_DEBUG_TESTS)
     ${CMAKE_SOURCE_DIR}/source/fem/*.cc)
   add_library(lamella_core_debug SHARED ${LAMELLA_CORE_SOURCES})
   target_include_directories(lamella_core_debug PUBLIC ${CMAKE_SOURCE_DIR}/include)
+  target_include_directories(lamella_core_debug SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
+  target_link_libraries(lamella_core_debug ${GMSH_LIBRARY})
   deal_ii_setup_target(lamella_core_debug DEBUG)
 endif()
 

@@ -321,7 +321,10 @@ namespace
     const double gamma = 1000, eps = 5, end = 1;
     const auto   overrides = [&](double e, double dt) {
       auto o = draining(16, transient(gamma, e));
-      o.insert(o.end(), {"Simulation/End time=" + number(end), "Simulation/Time step=" + number(dt)});
+      // Overdamped: the oscillator form of the exact solution does not
+      // apply (it is compared below with the overdamped one).
+      o.insert(o.end(), {"Simulation/End time=" + number(end), "Simulation/Time step=" + number(dt),
+                         "Analytic solution/Thickness="});
       return o;
     };
     const Simulation probe(newton, draining(16));

@@ -13,6 +13,13 @@ namespace lamella
                       "(u.grad) terms (the linear limit).");
     prm.declare_entry("Limiter", "true", dealii::Patterns::Bool(),
                       "Clamp BFECC results to the values they were interpolated from.");
+    prm.declare_entry("Junctions", "flux weighted", dealii::Patterns::Selection("flux weighted|wire"),
+                      "Foams: what a trace does at a Plateau border. 'flux weighted' (paper "
+                      "eq. 29): it continues into every other film whose flow enters the border, "
+                      "weighted by its share of that flux (forward BFECC traces into the films "
+                      "the flow leaves into); at most 16 paths per trace and 8 borders per path, "
+                      "beyond which it follows the largest share only, so the weights always sum "
+                      "to one. 'wire': traces stop at borders as at a wire.");
     prm.leave_subsection();
   }
 
@@ -21,5 +28,6 @@ namespace lamella
     Subsection s(prm, "Advection");
     method  = prm.get("Method");
     limiter = prm.get_bool("Limiter");
+    branch_at_junctions = prm.get("Junctions") == "flux weighted";
   }
 } // namespace lamella

@@ -1,6 +1,7 @@
 // Semi-Lagrangian advection of P1 scalars and P0 tangent vectors on a
 // static surface: midpoint-rule departure points, interpolation, BFECC with
-// a limiter. Every point is independent: both cores via TBB.
+// a limiter, and on a foam traces that branch at Plateau borders. Every
+// point is independent: both cores via TBB.
 
 #include <deal.II/base/parallel.h>
 
@@ -10,6 +11,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
+#include <mutex>
 #include <string>
 
 namespace lamella
@@ -62,23 +65,50 @@ namespace lamella
     struct Tally
     {
       std::atomic<unsigned long> crossings{0};
-      std::atomic<unsigned int>  max_crossings{0}, capped{0}, wire{0};
+      std::atomic<unsigned int>  max_crossings{0}, capped{0}, wire{0}, branched{0};
 
-      void merge(unsigned long c, unsigned int m, unsigned int cap, unsigned int w)
+      void merge(unsigned long c, unsigned int m, unsigned int cap, unsigned int w, unsigned int b)
       {
         crossings += c;
         capped += cap;
         wire += w;
+        branched += b;
         unsigned int old = max_crossings.load();
         while (m > old && !max_crossings.compare_exchange_weak(old, m))
           ;
       }
     };
+
+    /// The branched traces of one subrange: (dof, its paths).
+    using BranchedTraces = std::vector<std::pair<unsigned int, std::vector<JunctionBranching::Path>>>;
+
+    /// Orders the branched traces by dof and stores them as CSR.
+    void store_paths(std::vector<BranchedTraces> &chunks, unsigned int n,
+                     SemiLagrangianAdvection::Traces &traces)
+    {
+      traces.path_begin.assign(n + 1, 0);
+      traces.paths.clear();
+      BranchedTraces all;
+      for (auto &chunk : chunks)
+        for (auto &item : chunk)
+          all.push_back(std::move(item));
+      std::sort(all.begin(), all.end(), [](const auto &a, const auto &b) { return a.first < b.first; });
+      for (const auto &[i, paths] : all)
+        traces.path_begin[i + 1] = paths.size();
+      for (unsigned int i = 0; i < n; ++i)
+        traces.path_begin[i + 1] += traces.path_begin[i];
+      for (auto &item : all)
+        traces.paths.insert(traces.paths.end(), item.second.begin(), item.second.end());
+    }
   } // namespace
 
-  SemiLagrangianAdvection::SemiLagrangianAdvection(const SurfaceFEM &fem, unsigned int max_crossings)
-    : surface(fem.mesh(), max_crossings)
-  {}
+  SemiLagrangianAdvection::SemiLagrangianAdvection(const SurfaceFEM &f, unsigned int max_crossings,
+                                                   bool branch_at_junctions)
+    : fem(&f), surface(f.sheet_mesh(), max_crossings), n_vertex_dofs(f.n_dofs())
+  {
+    if (f.junctions() && branch_at_junctions)
+      junction = std::make_unique<JunctionBranching>(f, surface);
+  }
 
   void SemiLagrangianAdvection::vertex_vectors(const std::vector<Tangent> &cell_vectors,
                                                std::vector<Tangent> &at_vertices) const
@@ -137,37 +167,116 @@ namespace lamella
     return w;
   }
 
-  void SemiLagrangianAdvection::trace_all(double tau, const std::vector<Tangent> &U,
-                                          std::vector<Location> &vertex_end,
-                                          std::vector<Location> &cell_end,
-                                          std::vector<SurfaceTracer::Transport> &cell_transport)
+  void SemiLagrangianAdvection::trace_vertex(unsigned int v, double tau, const std::vector<Tangent> &U,
+                                             std::vector<JunctionBranching::Path> &paths,
+                                             JunctionBranching::Summary &summary) const
   {
-    const unsigned int nv = surface.n_vertices(), nt = surface.n_triangles();
-    resize(vertex_end, nv);
-    resize(cell_end, nt);
-    resize(cell_transport, nt);
+    // A border vertex starts in the films whose flow enters (leaves) the
+    // border there, each with its share; each film's copy of the vertex has
+    // its own velocity.
+    std::vector<std::pair<unsigned int, double>> copies;
+    junction->vertex_branches(v, tau < 0, copies);
+    for (const auto &[s, weight] : copies)
+      {
+        Location                 mid;
+        SurfaceTracer::Transport Q;
+        const auto half = surface.walk_from_vertex(s, (0.5 * tau) * U[s], mid, Q);
+        double     x, y;
+        evaluate(surface, U, mid, x, y);
+        transport_back(Q, x, y);
+        const Tangent full = tau * surface.from_frame(half.start_triangle, x, y);
+        Location      start;
+        surface.start_at_vertex(s, full, start, x, y);
+        junction->walk(start, x, y, SurfaceTracer::identity, weight, tau < 0, paths, summary);
+        summary.capped = summary.capped || half.capped;
+      }
+  }
+
+  void SemiLagrangianAdvection::trace_cell(unsigned int t, double tau, const std::vector<Tangent> &U,
+                                           std::vector<JunctionBranching::Path> &paths,
+                                           JunctionBranching::Summary &summary) const
+  {
+    const Location start{t, {{1. / 3, 1. / 3, 1. / 3}}};
+    double         x, y;
+    evaluate(surface, U, start, x, y);
+    Location                 mid = start;
+    SurfaceTracer::Transport Q   = SurfaceTracer::identity;
+    const auto               half = surface.walk(mid, 0.5 * tau * x, 0.5 * tau * y, Q);
+    evaluate(surface, U, mid, x, y);
+    transport_back(Q, x, y);
+    junction->walk(start, tau * x, tau * y, SurfaceTracer::identity, 1., tau < 0, paths, summary);
+    summary.capped = summary.capped || half.capped;
+  }
+
+  void SemiLagrangianAdvection::trace_all(double tau, const std::vector<Tangent> &U, Traces &vertex,
+                                          Traces &cell)
+  {
+    const unsigned int nv = n_vertex_dofs, nt = surface.n_triangles();
+    resize(vertex.end, nv);
+    resize(cell.end, nt);
+    resize(cell.transport, nt);
     // Vertices and centroids in one loop: one pass, balanced over the cores.
-    Tally tally;
+    Tally                       tally;
+    std::mutex                  mutex;
+    std::vector<BranchedTraces> vertex_chunks, cell_chunks;
     parallel_for(nv + nt, [&](unsigned int begin, unsigned int end) {
-      unsigned long c = 0;
-      unsigned int  m = 0, capped = 0, wire = 0;
+      unsigned long  c = 0;
+      unsigned int   m = 0, capped = 0, wire = 0, branched = 0;
+      BranchedTraces vertex_branched, cell_branched;
+      std::vector<JunctionBranching::Path> paths;
       for (unsigned int i = begin; i < end; ++i)
         {
-          const auto w = i < nv ? trace_vertex(i, tau, U, vertex_end[i]) :
-                                  trace_cell(i - nv, tau, U, cell_end[i - nv], cell_transport[i - nv]);
-          c += w.crossings;
-          m = std::max(m, w.crossings);
-          capped += w.capped;
-          wire += w.wire;
+          if (!junction)
+            {
+              const auto w = i < nv ? trace_vertex(i, tau, U, vertex.end[i])
+                                    : trace_cell(i - nv, tau, U, cell.end[i - nv], cell.transport[i - nv]);
+              c += w.crossings;
+              m = std::max(m, w.crossings);
+              capped += w.capped;
+              wire += w.wire;
+              continue;
+            }
+          paths.clear();
+          JunctionBranching::Summary summary;
+          if (i < nv)
+            trace_vertex(i, tau, U, paths, summary);
+          else
+            trace_cell(i - nv, tau, U, paths, summary);
+          c += summary.crossings;
+          m = std::max(m, summary.crossings);
+          capped += summary.capped;
+          wire += summary.wire;
+          branched += paths.size() > 1;
+          if (i < nv)
+            vertex.end[i] = paths[0].end;
+          else
+            {
+              cell.end[i - nv]       = paths[0].end;
+              cell.transport[i - nv] = paths[0].transport;
+            }
+          if (paths.size() > 1)
+            (i < nv ? vertex_branched : cell_branched).emplace_back(i < nv ? i : i - nv, paths);
         }
-      tally.merge(c, m, capped, wire);
+      tally.merge(c, m, capped, wire, branched);
+      if (!vertex_branched.empty() || !cell_branched.empty())
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          vertex_chunks.push_back(std::move(vertex_branched));
+          cell_chunks.push_back(std::move(cell_branched));
+        }
     });
+    if (junction)
+      {
+        store_paths(vertex_chunks, nv, vertex);
+        store_paths(cell_chunks, nt, cell);
+      }
     const double total = stats.mean_crossings * stats.traces + tally.crossings;
     stats.traces += nv + nt;
     stats.mean_crossings  = total / stats.traces;
     stats.max_crossings   = std::max(stats.max_crossings, tally.max_crossings.load());
     stats.capped         += tally.capped;
     stats.stopped_at_wire += tally.wire;
+    stats.branched       += tally.branched;
   }
 
   void SemiLagrangianAdvection::prepare(const std::vector<Tangent> &velocity, double dt,
@@ -180,38 +289,77 @@ namespace lamella
     scheme = scheme_;
     limit  = limiter;
     stats  = Statistics();
+    if (junction)
+      junction->set_velocity(velocity);
     vertex_vectors(velocity, vertex_velocity);
-    trace_all(-dt, vertex_velocity, vertex_back, cell_back, cell_back_transport);
+    trace_all(-dt, vertex_velocity, vertex_back, cell_back);
     if (scheme == AdvectionScheme::bfecc)
-      trace_all(dt, vertex_velocity, vertex_forward, cell_forward, cell_forward_transport);
+      trace_all(dt, vertex_velocity, vertex_forward, cell_forward);
     prepared = true;
   }
 
-  void SemiLagrangianAdvection::interpolate(const std::vector<Location> &traces, const Vector &in,
-                                            Vector &out) const
+  void SemiLagrangianAdvection::interpolate(const Traces &traces, const Vector &in, Vector &out,
+                                            const Vector *range_of, Vector *lo, Vector *hi) const
   {
-    parallel_for(traces.size(), [&](unsigned int begin, unsigned int end) {
+    const auto at = [&](const Location &L, unsigned int i) {
+      const auto &v = surface.vertices_of(L.triangle);
+      if (range_of)
+        for (unsigned int k = 0; k < 3; ++k)
+          {
+            (*lo)[i] = std::min((*lo)[i], (*range_of)[model(v[k])]);
+            (*hi)[i] = std::max((*hi)[i], (*range_of)[model(v[k])]);
+          }
+      return L.barycentric[0] * in[model(v[0])] + L.barycentric[1] * in[model(v[1])] +
+             L.barycentric[2] * in[model(v[2])];
+    };
+    parallel_for(traces.end.size(), [&](unsigned int begin, unsigned int end) {
       for (unsigned int i = begin; i < end; ++i)
         {
-          const Location &L = traces[i];
-          const auto     &v = surface.vertices_of(L.triangle);
-          out[i] = L.barycentric[0] * in[v[0]] + L.barycentric[1] * in[v[1]] +
-                   L.barycentric[2] * in[v[2]];
+          if (range_of)
+            {
+              (*lo)[i] = std::numeric_limits<double>::infinity();
+              (*hi)[i] = -std::numeric_limits<double>::infinity();
+            }
+          if (!traces.branched(i))
+            {
+              out[i] = at(traces.end[i], i);
+              continue;
+            }
+          double sum = 0;
+          for (unsigned int p = traces.path_begin[i]; p < traces.path_begin[i + 1]; ++p)
+            sum += traces.paths[p].weight * at(traces.paths[p].end, i);
+          out[i] = sum;
         }
     });
   }
 
-  void SemiLagrangianAdvection::interpolate(const std::vector<Location> &traces,
-                                            const std::vector<SurfaceTracer::Transport> &transports,
-                                            const std::vector<Tangent> &vertex_in,
+  void SemiLagrangianAdvection::interpolate(const Traces &traces, const std::vector<Tangent> &vertex_in,
                                             std::vector<Tangent> &out) const
   {
-    parallel_for(traces.size(), [&](unsigned int begin, unsigned int end) {
+    parallel_for(traces.end.size(), [&](unsigned int begin, unsigned int end) {
       for (unsigned int t = begin; t < end; ++t)
         {
           double x, y;
-          evaluate(surface, vertex_in, traces[t], x, y);
-          transport_back(transports[t], x, y);
+          if (!traces.branched(t))
+            {
+              evaluate(surface, vertex_in, traces.end[t], x, y);
+              transport_back(traces.transport[t], x, y);
+            }
+          else
+            {
+              // Each path's vector comes back along its own path, rotated
+              // out of the film it ended in.
+              x = y = 0;
+              for (unsigned int p = traces.path_begin[t]; p < traces.path_begin[t + 1]; ++p)
+                {
+                  const auto &path = traces.paths[p];
+                  double      px, py;
+                  evaluate(surface, vertex_in, path.end, px, py);
+                  transport_back(path.transport, px, py);
+                  x += path.weight * px;
+                  y += path.weight * py;
+                }
+            }
           out[t] = surface.from_frame(t, x, y);
         }
     });
@@ -220,7 +368,7 @@ namespace lamella
   void SemiLagrangianAdvection::advect(const Vector &in, Vector &out) const
   {
     AssertThrow(prepared, dealii::ExcMessage("SemiLagrangianAdvection: advect() before prepare()"));
-    const unsigned int n = surface.n_vertices();
+    const unsigned int n = n_vertex_dofs;
     AssertThrow(in.size() == n, dealii::ExcDimensionMismatch(in.size(), n));
 
     if (scheme == AdvectionScheme::semi_lagrangian)
@@ -240,7 +388,7 @@ namespace lamella
       }
 
     // BFECC: phi1 = A(phi), phi2 = A^R(phi1), A(phi + (phi - phi2) / 2),
-    // clamped to the range of phi on the departure triangle.
+    // clamped to the range of phi where the departure point draws on it.
     Vector phi1(n), phi2(n);
     interpolate(vertex_back, in, phi1);
     interpolate(vertex_forward, phi1, phi2);
@@ -248,21 +396,18 @@ namespace lamella
       for (unsigned int i = begin; i < end; ++i)
         phi2[i] = in[i] + 0.5 * (in[i] - phi2[i]);
     });
+    if (!limit)
+      {
+        interpolate(vertex_back, phi2, phi1);
+        out.swap(phi1);
+        return;
+      }
+    // Clamped to the range of phi itself on the departure triangle(s).
+    Vector lo(n), hi(n);
+    interpolate(vertex_back, phi2, phi1, &in, &lo, &hi);
     parallel_for(n, [&](unsigned int begin, unsigned int end) {
       for (unsigned int i = begin; i < end; ++i)
-        {
-          const Location &L = vertex_back[i];
-          const auto     &v = surface.vertices_of(L.triangle);
-          double value = L.barycentric[0] * phi2[v[0]] + L.barycentric[1] * phi2[v[1]] +
-                         L.barycentric[2] * phi2[v[2]];
-          if (limit)
-            {
-              const double lo = std::min({in[v[0]], in[v[1]], in[v[2]]});
-              const double hi = std::max({in[v[0]], in[v[1]], in[v[2]]});
-              value = std::min(hi, std::max(lo, value));
-            }
-          phi1[i] = value;
-        }
+        phi1[i] = std::min(hi[i], std::max(lo[i], phi1[i]));
     });
     out.swap(phi1);
   }
@@ -280,13 +425,13 @@ namespace lamella
         if (&in == &out)
           {
             std::vector<Tangent> result(nt);
-            interpolate(cell_back, cell_back_transport, U, result);
+            interpolate(cell_back, U, result);
             out.swap(result);
           }
         else
           {
             resize(out, nt);
-            interpolate(cell_back, cell_back_transport, U, out);
+            interpolate(cell_back, U, out);
           }
         return;
       }
@@ -313,22 +458,28 @@ namespace lamella
         });
       }
     std::vector<Tangent> phi1(nt), phi2(nt), W;
-    interpolate(cell_back, cell_back_transport, U, phi1);
+    interpolate(cell_back, U, phi1);
     vertex_vectors(phi1, W);
-    interpolate(cell_forward, cell_forward_transport, W, phi2);
+    interpolate(cell_forward, W, phi2);
     parallel_for(nt, [&](unsigned int begin, unsigned int end) {
       for (unsigned int t = begin; t < end; ++t)
         phi2[t] = in[t] + 0.5 * (in[t] - phi2[t]);
     });
     vertex_vectors(phi2, W);
-    interpolate(cell_back, cell_back_transport, W, phi1);
+    interpolate(cell_back, W, phi1);
     if (limit)
       parallel_for(nt, [&](unsigned int begin, unsigned int end) {
         for (unsigned int t = begin; t < end; ++t)
           {
-            const auto  &v   = surface.vertices_of(cell_back[t].triangle);
-            const double cap = std::max({largest[v[0]], largest[v[1]], largest[v[2]]});
-            const double m2  = phi1[t].norm_square();
+            const auto cap_at = [&](const Location &L) {
+              const auto &v = surface.vertices_of(L.triangle);
+              return std::max({largest[v[0]], largest[v[1]], largest[v[2]]});
+            };
+            double cap = cap_at(cell_back.end[t]);
+            if (cell_back.branched(t))
+              for (unsigned int p = cell_back.path_begin[t]; p < cell_back.path_begin[t + 1]; ++p)
+                cap = std::max(cap, cap_at(cell_back.paths[p].end));
+            const double m2 = phi1[t].norm_square();
             if (m2 > cap)
               phi1[t] *= std::sqrt(cap / m2);
           }

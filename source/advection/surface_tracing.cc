@@ -4,8 +4,9 @@
 
 #include <deal.II/base/exceptions.h>
 
-#include <lamella/advection/semi_lagrangian.h>
+#include <lamella/advection/surface_tracer.h>
 #include <lamella/base/errors.h>
+#include <lamella/mesh/sheets.h>
 
 #include <algorithm>
 #include <cmath>
@@ -115,10 +116,12 @@ namespace lamella
       return x.lo < y.lo || (x.lo == y.lo && (x.hi < y.hi || (x.hi == y.hi && x.triangle < y.triangle)));
     };
     std::sort(halves.begin(), halves.end(), by_edge);
-    std::vector<std::pair<unsigned int, unsigned int>> wires;
+    std::vector<std::pair<unsigned int, unsigned int>> wires, borders;
     for (const auto &w : m.wire_edges)
-      wires.emplace_back(std::min(w.vertices[0], w.vertices[1]), std::max(w.vertices[0], w.vertices[1]));
+      (w.id == plateau_border_id ? borders : wires)
+        .emplace_back(std::min(w.vertices[0], w.vertices[1]), std::max(w.vertices[0], w.vertices[1]));
     std::sort(wires.begin(), wires.end());
+    std::sort(borders.begin(), borders.end());
 
     for (unsigned int i = 0; i < halves.size();)
       {
@@ -127,11 +130,13 @@ namespace lamella
           ++j;
         const bool wire =
           std::binary_search(wires.begin(), wires.end(), std::make_pair(halves[i].lo, halves[i].hi));
+        const bool border =
+          std::binary_search(borders.begin(), borders.end(), std::make_pair(halves[i].lo, halves[i].hi));
         for (unsigned int h = i; h < j; ++h)
           {
             Cell               &C = cells[halves[h].triangle];
             const unsigned char k = halves[h].k;
-            C.neighbour[k]        = -1;
+            C.neighbour[k]        = border ? -2 : -1;
             C.first[k] = C.second[k] = C.opposite[k] = 0;
             C.rotation[k]                            = identity;
           }
@@ -140,32 +145,16 @@ namespace lamella
             {
               const HalfEdge &me = halves[i + side], &other = halves[i + 1 - side];
               const Triangle &T = triangles[me.triangle], &U = triangles[other.triangle];
-              const Cell     &CU = cells[other.triangle];
-              Cell           &C  = cells[me.triangle];
+              Cell           &C = cells[me.triangle];
               const unsigned int v1 = T.v[(me.k + 1) % 3], v2 = T.v[(me.k + 2) % 3];
               C.neighbour[me.k] = other.triangle;
               C.first[me.k]     = local_index(U.v, v1);
               C.second[me.k]    = local_index(U.v, v2);
               C.opposite[me.k]  = other.k;
 
-              // Unfolding: the edge direction e stays, this triangle's
+              // Unfolding: the edge direction stays, this triangle's
               // outward edge normal goes to the neighbour's inward one.
-              Tangent e = m.vertices[v2] - m.vertices[v1];
-              e /= e.norm();
-              double etx, ety, eux, euy;
-              to_frame(me.triangle, e, etx, ety);
-              to_frame(other.triangle, e, eux, euy);
-              const double nt_ = std::sqrt(etx * etx + ety * ety), nu = std::sqrt(eux * eux + euy * euy);
-              etx /= nt_;
-              ety /= nt_;
-              eux /= nu;
-              euy /= nu;
-              const double mtx = -C.g[me.k][0] * C.g_inverse_norm[me.k];
-              const double mty = -C.g[me.k][1] * C.g_inverse_norm[me.k];
-              const double mux = -CU.g[other.k][0] * CU.g_inverse_norm[other.k];
-              const double muy = -CU.g[other.k][1] * CU.g_inverse_norm[other.k];
-              C.rotation[me.k] = {{eux * etx - mux * mtx, eux * ety - mux * mty,
-                                   euy * etx - muy * mtx, euy * ety - muy * mty}};
+              C.rotation[me.k] = unfolding(me.triangle, me.k, other.triangle, other.k);
             }
         i = j;
       }
@@ -265,14 +254,34 @@ namespace lamella
       }
   }
 
+  SurfaceTracer::Transport SurfaceTracer::unfolding(unsigned int t, unsigned int k, unsigned int u,
+                                                    unsigned int l) const
+  {
+    const unsigned int v1 = triangles[t].v[(k + 1) % 3], v2 = triangles[t].v[(k + 2) % 3];
+    Tangent            e = mesh->vertices[v2] - mesh->vertices[v1];
+    e /= e.norm();
+    double etx, ety, eux, euy, mtx, mty, mux, muy;
+    to_frame(t, e, etx, ety);
+    to_frame(u, e, eux, euy);
+    const double nt_ = std::sqrt(etx * etx + ety * ety), nu = std::sqrt(eux * eux + euy * euy);
+    etx /= nt_;
+    ety /= nt_;
+    eux /= nu;
+    euy /= nu;
+    outward_normal(t, k, mtx, mty);
+    outward_normal(u, l, mux, muy);
+    return {{eux * etx - mux * mtx, eux * ety - mux * mty, euy * etx - muy * mtx, euy * ety - muy * mty}};
+  }
+
   void SurfaceTracer::walk(Location &location, double dx, double dy, Transport &transport,
-                           Walk &result) const
+                           Walk &result, int entered) const
   {
     const unsigned int start = location.triangle;
     result.start_triangle    = start;
     result.crossings         = 0;
     result.wire              = false;
     result.capped            = false;
+    result.junction          = false;
     if (!(std::isfinite(dx) && std::isfinite(dy)))
       return;
     unsigned int t         = start;
@@ -282,7 +291,6 @@ namespace lamella
     // not stop a path sliding along a wire. Squared, relative to |d|^2
     // (unfoldings keep |d|; it shrinks with the rest of the step).
     double tolerance2 = 1e-24 * (dx * dx + dy * dy);
-    int    entered    = -1;
     for (;;)
       {
         const Cell &C = cells[t];
@@ -342,8 +350,12 @@ namespace lamella
             out[k2]                    = a2;
             location.triangle          = t;
             result.crossings           = crossings;
-            result.wire                = next < 0;
-            result.capped              = next >= 0;
+            result.wire                = next == -1;
+            result.junction            = next == -2 && crossings < cap;
+            result.capped              = !result.wire && !result.junction;
+            result.edge                = exit;
+            result.rest[0]             = dx;
+            result.rest[1]             = dy;
             return;
           }
 
@@ -364,41 +376,48 @@ namespace lamella
       }
   }
 
-  void SurfaceTracer::walk_from_vertex(unsigned int v, const Tangent &d, Location &location,
-                                       Transport &transport, Walk &result) const
+  void SurfaceTracer::start_at_vertex(unsigned int v, const Tangent &d, Location &location, double &x,
+                                      double &y) const
   {
     // The corner at v whose wedge contains d projected into its plane: both
     // coordinates of the other two vertices grow along d. Scores are the
     // rates at which the path leaves the two edges at v (normalised).
     double       best_score = -std::numeric_limits<double>::infinity();
-    unsigned int best = incident_offset[v];
-    double       best_x = 0, best_y = 0;
+    unsigned int best       = incident_offset[v];
+    x = y = 0;
     for (unsigned int i = incident_offset[v]; i < incident_offset[v + 1]; ++i)
       {
         const unsigned int t = incident[i];
         const unsigned int k = incident_corner[i];
         const Cell        &C = cells[t];
-        double             x, y;
-        to_frame(t, d, x, y);
+        double             px, py;
+        to_frame(t, d, px, py);
         const unsigned int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-        const double s1 = (C.g[k1][0] * x + C.g[k1][1] * y) * C.g_inverse_norm[k1];
-        const double s2 = (C.g[k2][0] * x + C.g[k2][1] * y) * C.g_inverse_norm[k2];
+        const double s1 = (C.g[k1][0] * px + C.g[k1][1] * py) * C.g_inverse_norm[k1];
+        const double s2 = (C.g[k2][0] * px + C.g[k2][1] * py) * C.g_inverse_norm[k2];
         const double score = std::min(s1, s2);
         if (score > best_score)
           {
             best_score = score;
             best       = i;
-            best_x     = x;
-            best_y     = y;
+            x          = px;
+            y          = py;
             if (score >= 0)
               break;
           }
       }
-    location.triangle              = incident[best];
-    location.barycentric           = {{0, 0, 0}};
+    location.triangle                           = incident[best];
+    location.barycentric                        = {{0, 0, 0}};
     location.barycentric[incident_corner[best]] = 1;
-    transport                      = identity;
-    walk(location, best_x, best_y, transport, result);
+  }
+
+  void SurfaceTracer::walk_from_vertex(unsigned int v, const Tangent &d, Location &location,
+                                       Transport &transport, Walk &result) const
+  {
+    double x, y;
+    start_at_vertex(v, d, location, x, y);
+    transport = identity;
+    walk(location, x, y, transport, result);
   }
 
   dealii::Point<3> SurfaceTracer::position(const Location &location) const

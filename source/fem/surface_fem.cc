@@ -38,12 +38,20 @@ namespace lamella
   SurfaceFEM::SurfaceFEM(const SurfaceMesh &mesh)
     : surface(&mesh), fe(1), map(std::make_unique<dealii::MappingFE<2, 3>>(dealii::FE_SimplexP<2, 3>(1)))
   {
-    build_triangulation(mesh, tria);
+    const EdgeIncidence edges(mesh);
+    if (has_non_manifold_edges(edges))
+      {
+        sheets         = std::make_unique<SheetSplit>(split_into_sheets(mesh, edges));
+        junction_graph = std::make_unique<JunctionGraph>(mesh);
+        master.assign(sheets->master.begin() + mesh.n_vertices(), sheets->master.end());
+      }
+    const SurfaceMesh &sheet = sheet_mesh();
+    build_triangulation(sheet, tria);
     dofs.reinit(tria);
     dofs.distribute_dofs(fe);
 
-    // Tie dof i to vertex i so the model's mesh and the FE fields share
-    // their numbering.
+    // Tie dof i to sheet vertex i, so the model's mesh and the FE fields
+    // share their numbering (the masters come first).
     std::vector<dealii::types::global_dof_index> vertex_of(dofs.n_dofs());
     std::vector<dealii::types::global_dof_index> cell_dofs(3);
     for (const auto &cell : dofs.active_cell_iterators())
@@ -52,17 +60,38 @@ namespace lamella
         cell->get_dof_indices(cell_dofs);
         for (unsigned int k = 0; k < 3; ++k)
           {
-            AssertThrow(cell->vertex_index(k) == mesh.triangles[t][k],
+            AssertThrow(cell->vertex_index(k) == sheet.triangles[t][k],
                         dealii::ExcMessage("triangulation does not follow the mesh order"));
             vertex_of[cell_dofs[k]] = cell->vertex_index(k);
           }
       }
     dofs.renumber_dofs(vertex_of);
 
-    dealii::DynamicSparsityPattern dsp(dofs.n_dofs());
-    dealii::DoFTools::make_sparsity_pattern(dofs, dsp);
+    // The glue: each junction copy equals its master.
+    for (unsigned int c = 0; c < master.size(); ++c)
+      {
+        glue.add_line(n_dofs() + c);
+        glue.add_entry(n_dofs() + c, master[c], 1.);
+      }
+    glue.close();
+
+    // The operators live on the masters: the condensed pattern of the
+    // sheets' couplings.
+    dealii::DynamicSparsityPattern dsp(n_dofs());
+    for (const auto &tri : mesh.triangles)
+      for (const unsigned int i : tri)
+        for (const unsigned int j : tri)
+          dsp.add(i, j);
     sparsity.copy_from(dsp);
     assemble();
+  }
+
+  void SurfaceFEM::to_sheets(const Vector &field, Vector &sheet_field) const
+  {
+    sheet_field.reinit(n_sheet_dofs());
+    for (unsigned int i = 0; i < n_dofs(); ++i)
+      sheet_field[i] = field[i];
+    glue.distribute(sheet_field);
   }
 
   void SurfaceFEM::assemble()
@@ -96,7 +125,10 @@ namespace lamella
       normal[t] = fv.normal_vector(0);
       for (unsigned int i = 0; i < 3; ++i)
         grad_phi[t][i] = fv.shape_grad(i, 0);
+      // Condensed onto the masters: copy = master with weight 1.
       cell->get_dof_indices(copy.dof_indices);
+      for (auto &d : copy.dof_indices)
+        d = master_of(d);
     };
     const auto copier = [this](const Copy &copy) {
       for (unsigned int i = 0; i < 3; ++i)
@@ -169,8 +201,10 @@ namespace lamella
 
   double SurfaceFEM::l2_error(const Vector &field, const dealii::Function<3> &f) const
   {
+    Vector sheet_field;
+    to_sheets(field, sheet_field);
     Vector cellwise(n_cells());
-    dealii::VectorTools::integrate_difference(*map, dofs, field, f, cellwise,
+    dealii::VectorTools::integrate_difference(*map, dofs, sheet_field, f, cellwise,
                                               dealii::QGaussSimplex<2>(3),
                                               dealii::VectorTools::L2_norm);
     return dealii::VectorTools::compute_global_error(tria, cellwise,
@@ -184,6 +218,19 @@ namespace lamella
     for (const auto &w : surface->wire_edges)
       if (ids.empty() || ids.count(w.id))
         on[w.vertices[0]] = on[w.vertices[1]] = true;
+    std::vector<unsigned int> out;
+    for (unsigned int i = 0; i < n_dofs(); ++i)
+      if (on[i])
+        out.push_back(i);
+    return out;
+  }
+
+  std::vector<unsigned int> SurfaceFEM::border_vertices() const
+  {
+    std::vector<bool> on(n_dofs(), false);
+    if (junction_graph)
+      for (const auto &b : junction_graph->border_edges)
+        on[b.vertices[0]] = on[b.vertices[1]] = true;
     std::vector<unsigned int> out;
     for (unsigned int i = 0; i < n_dofs(); ++i)
       if (on[i])

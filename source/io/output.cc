@@ -31,7 +31,7 @@ namespace lamella
     for (const auto &cell : colour_dofs->active_cell_iterators())
       for (unsigned int k = 0; k < 3; ++k)
         {
-          const auto rgb = (*colour_table)(state.thickness[cell->vertex_index(k)]);
+          const auto rgb = (*colour_table)(state.thickness[state.fem->master_of(cell->vertex_index(k))]);
           colour[cell->vertex_dof_index(k, 0)] = rgb.r;
           colour[cell->vertex_dof_index(k, 1)] = rgb.g;
           colour[cell->vertex_dof_index(k, 2)] = rgb.b;
@@ -41,7 +41,10 @@ namespace lamella
   void FieldWriter::write(const FilmState &state, const std::vector<ExtraField> &extra)
   {
     const SurfaceFEM &fem = *state.fem;
-    Vector thickness_nm(state.thickness), rate_nm(state.thickness_rate);
+    // DataOut works on the sheets' dofs (a foam's junction copies included).
+    Vector thickness_nm, rate_nm;
+    fem.to_sheets(state.thickness, thickness_nm);
+    fem.to_sheets(state.thickness_rate, rate_nm);
     thickness_nm *= 1e9;
     rate_nm *= 1e9;
 
@@ -68,12 +71,16 @@ namespace lamella
     out.add_data_vector(*colour_dofs, colour, std::vector<std::string>(3, "colour"),
                         std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
                           3, dealii::DataComponentInterpretation::component_is_part_of_vector));
+    Vector pressure;
     if (state.pressure.size() == fem.n_dofs())
-      out.add_data_vector(fem.dof_handler(), state.pressure, "integrated_pressure");
+      {
+        fem.to_sheets(state.pressure, pressure);
+        out.add_data_vector(fem.dof_handler(), pressure, "integrated_pressure");
+      }
     std::vector<Vector> scaled(extra.size());
     for (unsigned int k = 0; k < extra.size(); ++k)
       {
-        scaled[k] = *extra[k].values;
+        fem.to_sheets(*extra[k].values, scaled[k]);
         out.add_data_vector(fem.dof_handler(), scaled[k], extra[k].name);
       }
     out.build_patches(fem.mapping());

@@ -137,6 +137,12 @@ namespace lamella
                         "curve tags become wire ids.");
       prm.declare_entry("Scale", "1", dealii::Patterns::Double(0),
                         "Factor applied to the coordinates (e.g. 0.001 for a mesh in mm).");
+      prm.declare_entry("Face labels", "", dealii::Patterns::Anything(),
+                        "For an .obj foam: a face-label file (the authors' format: the number "
+                        "of regions, the number of faces, then one line 'a b' per face in the "
+                        "OBJ's order, the face's normal pointing out of region a into b; 0 is "
+                        "the outside air). Empty: no labels (a manifold surface). gmsh files "
+                        "label their surfaces by physical surfaces named 'regions A B'.");
       prm.leave_subsection();
     }
 
@@ -149,19 +155,26 @@ namespace lamella
       if (!std::filesystem::is_regular_file(file_name))
         prm.fail("File name", "no such file");
       scale = prm.get_positive("Scale");
+      labels_name = prm.resolve_path(prm.get("Face labels"));
+      if (!labels_name.empty() && !std::filesystem::is_regular_file(labels_name))
+        prm.fail("Face labels", "no such file");
+      if (!labels_name.empty() && std::filesystem::path(file_name).extension() != ".obj")
+        prm.fail("Face labels", "face-label files go with .obj meshes (gmsh files name physical surfaces)");
     }
 
     SurfaceMesh create() const override
     {
       SurfaceMesh mesh = read_mesh(file_name);
-      validate_and_orient(mesh, file_name);
+      if (!labels_name.empty())
+        mesh.regions = read_face_labels(labels_name, mesh.n_triangles());
       for (auto &v : mesh.vertices)
         v *= scale;
+      validate_and_orient(mesh, file_name);
       return mesh;
     }
 
   private:
-    std::string file_name;
+    std::string file_name, labels_name;
     double      scale = 1;
   };
 
@@ -193,8 +206,11 @@ namespace lamella
     source->parse_parameters(prm);
     SurfaceMesh mesh = source->create();
     validate_and_orient(mesh, "mesh source '" + prm.get("Source") + "'");
-    refine_uniformly(mesh, prm.get_integer("Global refinements"));
-    validate_and_orient(mesh, "refined mesh");
+    if (const unsigned int times = prm.get_integer("Global refinements"); times > 0)
+      {
+        refine_uniformly(mesh, times);
+        validate_and_orient(mesh, "refined mesh");
+      }
     return mesh;
   }
 } // namespace lamella

@@ -1,14 +1,15 @@
-#include <deal.II/grid/grid_in.h>
-
 #include <lamella/base/errors.h>
+#include <lamella/mesh/gmsh_session.h>
 #include <lamella/mesh/readers.h>
+#include <lamella/mesh/sheets.h>
 
-#include <cstdlib>
+#include <gmsh.h>
+
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
-
-#include <unistd.h>
+#include <unordered_map>
 
 namespace lamella
 {
@@ -79,7 +80,7 @@ namespace lamella
             if (corners.size() < 3)
               throw InputError(where + ": a face needs at least three vertices");
             for (unsigned int k = 1; k + 1 < corners.size(); ++k)
-              mesh.triangles.push_back({corners[0], corners[k], corners[k + 1]});
+              mesh.triangles.push_back({{corners[0], corners[k], corners[k + 1]}});
           }
         // Normals, texture coordinates, groups and materials carry no film data.
       }
@@ -88,48 +89,190 @@ namespace lamella
     return mesh;
   }
 
+  std::vector<std::array<int, 2>> read_face_labels(const std::string &file_name, unsigned int n_faces)
+  {
+    require_readable(file_name);
+    std::ifstream in(file_name);
+    std::string   line;
+    unsigned int  number = 0;
+    const auto    next_line = [&](const std::string &expected) {
+      while (std::getline(in, line))
+        {
+          ++number;
+          if (line.find_first_not_of(" \t\r") != std::string::npos)
+            return;
+        }
+      throw InputError(file_name + ":" + std::to_string(number) + ": the file ends where " + expected +
+                       " should follow");
+    };
+    const auto count = [&](const std::string &what) {
+      next_line(what);
+      std::istringstream words(line);
+      long               n = -1;
+      std::string        rest;
+      if (!(words >> n) || n < 0 || (words >> rest))
+        throw InputError(file_name + ":" + std::to_string(number) + ": expected " + what + ", got '" +
+                         collapse_whitespace(line) + "'");
+      return n;
+    };
+    const long n_regions = count("the number of regions");
+    const long faces     = count("the number of faces");
+    if (faces != long(n_faces))
+      throw InputError(file_name + ":" + std::to_string(number) + ": labels for " + std::to_string(faces) +
+                       " faces, but the mesh has " + std::to_string(n_faces));
+    std::vector<std::array<int, 2>> labels(n_faces);
+    for (unsigned int f = 0; f < n_faces; ++f)
+      {
+        next_line("the labels of face " + std::to_string(f + 1));
+        std::istringstream words(line);
+        long               a = -1, b = -1;
+        std::string        rest;
+        if (!(words >> a >> b) || (words >> rest))
+          throw InputError(file_name + ":" + std::to_string(number) + ": expected two region numbers 'a b', got '" +
+                           collapse_whitespace(line) + "'");
+        if (a < 0 || b < 0 || a >= n_regions || b >= n_regions)
+          throw InputError(file_name + ":" + std::to_string(number) + ": region " +
+                           std::to_string(a < 0 || a >= n_regions ? a : b) + " is outside 0.." +
+                           std::to_string(n_regions - 1));
+        labels[f] = {{int(a), int(b)}};
+      }
+    return labels;
+  }
+
+  namespace
+  {
+    /// "regions A B" (or just "A B"): the labels a physical surface gives.
+    bool parse_regions(const std::string &name, std::array<int, 2> &regions)
+    {
+      std::istringstream words(name);
+      std::string        first, rest;
+      if (!(words >> first))
+        return false;
+      if (first != "regions")
+        words = std::istringstream(name);
+      long a = -1, b = -1;
+      if (!(words >> a >> b) || (words >> rest) || a < 0 || b < 0)
+        return false;
+      regions = {{int(a), int(b)}};
+      return true;
+    }
+  } // namespace
+
   SurfaceMesh read_gmsh(const std::string &file_name)
   {
     require_readable(file_name);
-    std::string msh = file_name;
-    std::filesystem::path scratch;
-    if (extension(file_name) == ".geo")
-      {
-        scratch = std::filesystem::temp_directory_path() /
-                  ("lamella-" + std::to_string(::getpid()) + ".msh");
-        const std::string command = "gmsh -2 -format msh22 -v 2 '" + file_name +
-                                    "' -o '" + scratch.string() + "' > '" +
-                                    scratch.string() + ".log' 2>&1";
-        const int status = std::system(command.c_str());
-        std::ifstream log(scratch.string() + ".log");
-        std::string   first_error, line;
-        while (std::getline(log, line))
-          if (first_error.empty() && line.find("rror") != std::string::npos)
-            first_error = line;
-        std::filesystem::remove(scratch.string() + ".log");
-        if (status != 0 || !std::filesystem::exists(scratch))
-          throw InputError(file_name + ": gmsh could not mesh it" +
-                           (first_error.empty() ? std::string(" (is gmsh installed?)")
-                                                : ": " + collapse_whitespace(first_error)));
-        msh = scratch.string();
-      }
-
-    dealii::Triangulation<2, 3> tria;
-    dealii::GridIn<2, 3>        grid_in(tria);
-    std::ifstream               in(msh);
+    GmshSession session;
     try
       {
-        grid_in.read_msh(in);
+        gmsh::open(file_name);
       }
-    catch (const dealii::ExceptionBase &exc)
+    catch (...)
       {
-        if (!scratch.empty())
-          std::filesystem::remove(scratch);
-        throw InputError(file_name + ": not a readable gmsh mesh: " + one_line(exc));
+        throw InputError(file_name + ": gmsh cannot read it: " + GmshSession::last_error("unknown error"));
       }
-    if (!scratch.empty())
-      std::filesystem::remove(scratch);
-    return surface_mesh_from(tria);
+    std::vector<int> types;
+    gmsh::model::mesh::getElementTypes(types, 2);
+    if (types.empty())
+      try
+        {
+          gmsh::model::mesh::generate(2);
+        }
+      catch (...)
+        {
+          throw InputError(file_name + ": gmsh could not mesh it: " + GmshSession::last_error("unknown error"));
+        }
+
+    SurfaceMesh                                    mesh;
+    std::unordered_map<std::size_t, unsigned int> index;
+    {
+      std::vector<std::size_t> tags;
+      std::vector<double>      coordinates, parametric;
+      gmsh::model::mesh::getNodes(tags, coordinates, parametric);
+      for (unsigned int i = 0; i < tags.size(); ++i)
+        {
+          index[tags[i]] = mesh.vertices.size();
+          mesh.vertices.emplace_back(coordinates[3 * i], coordinates[3 * i + 1], coordinates[3 * i + 2]);
+        }
+    }
+    const auto vertex = [&](std::size_t tag) {
+      const auto it = index.find(tag);
+      if (it == index.end())
+        throw InputError(file_name + ": an element refers to node " + std::to_string(tag) + ", which is not defined");
+      return it->second;
+    };
+
+    // Region labels of the physical surfaces named 'regions A B'.
+    std::map<int, std::array<int, 2>> surface_regions;
+    gmsh::vectorpair                  groups;
+    gmsh::model::getPhysicalGroups(groups, 2);
+    for (const auto &[dim, tag] : groups)
+      {
+        std::string name;
+        gmsh::model::getPhysicalName(dim, tag, name);
+        std::array<int, 2> regions;
+        if (!parse_regions(name, regions))
+          continue;
+        std::vector<int> surfaces;
+        gmsh::model::getEntitiesForPhysicalGroup(dim, tag, surfaces);
+        for (const int s : surfaces)
+          surface_regions[s] = regions;
+      }
+
+    gmsh::vectorpair surfaces;
+    gmsh::model::getEntities(surfaces, 2);
+    for (const auto &[dim, tag] : surfaces)
+      {
+        std::vector<int>                      element_types;
+        std::vector<std::vector<std::size_t>> element_tags, node_tags;
+        gmsh::model::mesh::getElements(element_types, element_tags, node_tags, dim, tag);
+        const bool labelled = surface_regions.count(tag);
+        for (unsigned int k = 0; k < element_types.size(); ++k)
+          {
+            const int          type = element_types[k];
+            const unsigned int n    = type == 2 ? 3 : (type == 3 ? 4 : 0);
+            if (n == 0)
+              throw InputError(file_name + ": surface " + std::to_string(tag) + " has elements of gmsh type " +
+                               std::to_string(type) +
+                               "; lamella takes linear triangles and quadrangles (Mesh.ElementOrder = 1)");
+            const auto &nodes = node_tags[k];
+            for (unsigned int e = 0; e + n <= nodes.size(); e += n)
+              for (unsigned int fan = 1; fan + 1 < n; ++fan)
+                {
+                  mesh.triangles.push_back({{vertex(nodes[e]), vertex(nodes[e + fan]), vertex(nodes[e + fan + 1])}});
+                  if (labelled)
+                    mesh.regions.push_back(surface_regions[tag]);
+                }
+          }
+        if (!surface_regions.empty() && !labelled && !element_types.empty())
+          throw InputError(file_name + ": surface " + std::to_string(tag) +
+                           " is in no physical surface named 'regions A B' while others are: label every "
+                           "surface or none");
+      }
+    if (mesh.triangles.empty())
+      throw InputError(file_name + ": no surface elements (is there a surface to mesh?)");
+
+    // Wires: the lines of physical curves, with the curve's tag as id.
+    gmsh::model::getPhysicalGroups(groups, 1);
+    for (const auto &[dim, tag] : groups)
+      {
+        if (tag < 0 || tag >= int(plateau_border_id))
+          throw InputError(file_name + ": physical curve tag " + std::to_string(tag) + " is not a wire id (0.." +
+                           std::to_string(plateau_border_id - 1) + ")");
+        std::vector<int> curves;
+        gmsh::model::getEntitiesForPhysicalGroup(dim, tag, curves);
+        for (const int c : curves)
+          {
+            std::vector<int>                      element_types;
+            std::vector<std::vector<std::size_t>> element_tags, node_tags;
+            gmsh::model::mesh::getElements(element_types, element_tags, node_tags, dim, c);
+            for (unsigned int k = 0; k < element_types.size(); ++k)
+              if (element_types[k] == 1)
+                for (unsigned int e = 0; e + 2 <= node_tags[k].size(); e += 2)
+                  mesh.wire_edges.push_back(
+                    {{{vertex(node_tags[k][e]), vertex(node_tags[k][e + 1])}}, dealii::types::boundary_id(tag)});
+          }
+      }
+    return mesh;
   }
 
   SurfaceMesh read_mesh(const std::string &file_name)

@@ -83,7 +83,7 @@ namespace lamella
     context.fem   = state.fem.get();
     context.wires = std::make_unique<WireCondition>(*state.fem);
     if (advection.method != "none")
-      context.advection = std::make_unique<SemiLagrangianAdvection>(*state.fem);
+      context.advection = std::make_unique<SemiLagrangianAdvection>(*state.fem, 4096, advection.branch_at_junctions);
     if (strong_wires)
       context.wires->apply(state.velocity);
     scheme->initialize(state, dt, context);

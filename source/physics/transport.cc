@@ -39,13 +39,14 @@ namespace lamella
         }
       scheme  = settings.method == "bfecc" ? AdvectionScheme::bfecc : AdvectionScheme::semi_lagrangian;
       limiter = settings.limiter;
+      branch_at_junctions = settings.branch_at_junctions;
       Subsection s(prm, "Transport");
       velocity = parse_expression(prm, "Velocity", constants, 3);
     }
 
     void initialize(FilmState &state, double) override
     {
-      advection = std::make_unique<SemiLagrangianAdvection>(*state.fem);
+      advection = std::make_unique<SemiLagrangianAdvection>(*state.fem, 4096, branch_at_junctions);
     }
 
     void advance(FilmState &state, double dt) override
@@ -63,7 +64,7 @@ namespace lamella
   private:
     std::unique_ptr<dealii::FunctionParser<3>> velocity;
     AdvectionScheme                            scheme  = AdvectionScheme::semi_lagrangian;
-    bool                                       limiter = true;
+    bool                                       limiter = true, branch_at_junctions = true;
     std::unique_ptr<SemiLagrangianAdvection>   advection;
     Vector                                     advected;
   };

@@ -10,9 +10,18 @@ namespace lamella
   /// negative indices accepted; polygons split into fans).
   SurfaceMesh read_obj(const std::string &file_name);
 
-  /// gmsh: a .msh file (format 2.2 or 4.x, read by deal.II's GridIn) or a
-  /// .geo file, meshed first by the gmsh executable. Physical curve tags
-  /// become wire ids.
+  /// A face-label file, the format of the authors' inputs: the number of
+  /// regions, the number of faces (@p n_faces, the OBJ's), then one line
+  /// 'a b' per face in the OBJ's face order: the two regions the face
+  /// separates, the face's normal pointing out of a into b. Returns the
+  /// labels per face; errors name the file and line.
+  std::vector<std::array<int, 2>> read_face_labels(const std::string &file_name, unsigned int n_faces);
+
+  /// gmsh, through its C++ API: a .geo file (meshed in 2D) or a .msh file.
+  /// Physical curve tags become wire ids; physical surfaces named
+  /// 'regions A B' label their triangles (A behind, B in front of the
+  /// surface's normal), for foams with Plateau borders. Quadrangles are
+  /// split into two triangles.
   SurfaceMesh read_gmsh(const std::string &file_name);
 
   /// By extension: .obj, .msh or .geo.

@@ -11,9 +11,11 @@
 namespace lamella
 {
   /// The model's own triangle mesh, kept beside deal.II's triangulation:
-  /// plain arrays the film physics, tracing and (later) junction logic and
-  /// remeshing work on. Triangle t is active cell t of the triangulation
-  /// built from it, and vertex v carries P1 degree of freedom v.
+  /// plain arrays the film physics, tracing, junction logic and (later)
+  /// remeshing work on. It may be non-manifold (a foam: three or more
+  /// triangles on a Plateau-border edge); deal.II then gets it split into
+  /// manifold sheets (mesh/sheets.h). Triangle t is active cell t of the
+  /// triangulation built from it, and vertex v carries P1 degree of freedom v.
   struct SurfaceMesh
   {
     /// A wire: a boundary edge with the id of the gmsh physical curve (or
@@ -26,7 +28,13 @@ namespace lamella
 
     std::vector<dealii::Point<3>>            vertices;
     std::vector<std::array<unsigned int, 3>> triangles;
-    /// Optional: the two air regions each triangle separates (0 = outside).
+    /// Region labels, one pair per triangle or none: regions[t] = {behind,
+    /// in front}, the air regions on the two sides of triangle t, its normal
+    /// (counter-clockwise order) pointing out of regions[t][0] into
+    /// regions[t][1]. 0 is the outside air, 1, 2, ... one per bubble; an open
+    /// film on a wire has the same region on both sides. (The order of the
+    /// authors' face-label files.) A closed bubble with outward normals is
+    /// {1, 0}.
     std::vector<std::array<int, 2>>          regions;
     std::vector<WireEdge>                    wire_edges;
     /// validate_and_orient() gives boundary edges not in wire_edges this id.
@@ -34,27 +42,54 @@ namespace lamella
 
     unsigned int n_vertices() const { return vertices.size(); }
     unsigned int n_triangles() const { return triangles.size(); }
+    bool         labelled() const { return !regions.empty(); }
   };
 
-  /// Checks indices, finiteness, degenerate triangles and edge valence (a
-  /// non-manifold edge is reported: foams need the sheet split of MODEL.md
-  /// section 5), drops unused vertices and orients each connected component
-  /// consistently (closed ones with outward normals). @p what names the
-  /// source in error messages.
+  /// Every undirected edge of a mesh once, with the triangles that use it:
+  /// edge e joins vertices[e] (lower index first) and is used by
+  /// triangle[offset[e]] .. triangle[offset[e+1]-1], in whose vertex order
+  /// it is the edge opposite local vertex opposite[...]. Sorted by vertex
+  /// pair, so an edge is found by binary search.
+  struct EdgeIncidence
+  {
+    std::vector<std::array<unsigned int, 2>> vertices;
+    std::vector<unsigned int>                offset;
+    std::vector<unsigned int>                triangle;
+    std::vector<unsigned char>               opposite;
+
+    explicit EdgeIncidence(const SurfaceMesh &mesh);
+    unsigned int n_edges() const { return vertices.size(); }
+    unsigned int valence(unsigned int e) const { return offset[e + 1] - offset[e]; }
+    /// The edge joining a and b, or invalid_unsigned_int.
+    unsigned int find(unsigned int a, unsigned int b) const;
+  };
+
+  /// Checks indices, finiteness, degenerate and duplicate triangles, drops
+  /// unused vertices, names unnamed boundary edges (wires) and orients the
+  /// mesh. Unlabelled: each connected component consistently, closed ones
+  /// with outward normals; a non-manifold edge is an error that says how to
+  /// supply labels. Labelled (a foam): each film (manifold patch)
+  /// consistently, swapping a flipped triangle's labels with it, then the
+  /// labels are checked against the geometry (mesh/region_labels.h).
+  /// @p what names the source in error messages.
   void validate_and_orient(SurfaceMesh &mesh, const std::string &what);
 
-  /// Connected film components: component id per triangle, and their count.
+  /// Connected components (through shared vertices, so the films of a foam
+  /// are one component): component id per triangle, and their count.
   std::vector<unsigned int> triangle_components(const SurfaceMesh &mesh,
                                                 unsigned int &n_components);
 
+  /// True if some edge is used by three or more triangles.
+  bool has_non_manifold_edges(const EdgeIncidence &edges);
+
   /// Builds a level-0 Triangulation<2,3> whose cells and vertices follow the
-  /// mesh's order, with wire edges as boundary ids.
+  /// mesh's order, with wire edges as boundary ids. The mesh must be
+  /// manifold (give a foam's sheets).
   void build_triangulation(const SurfaceMesh &mesh,
                            dealii::Triangulation<2, 3> &tria);
 
-  /// The active cells of a (possibly refined) triangulation as a mesh.
-  SurfaceMesh surface_mesh_from(const dealii::Triangulation<2, 3> &tria);
-
-  /// Regular 1:4 refinement, done by deal.II.
+  /// Regular 1:4 refinement, @p times over: a new vertex at the middle of
+  /// every edge (not projected), labels and wire ids inherited. Works on
+  /// non-manifold meshes (deal.II's refinement does not, MODEL.md 5).
   void refine_uniformly(SurfaceMesh &mesh, unsigned int times);
 } // namespace lamella
