@@ -47,7 +47,8 @@ target_link_libraries(lamella lamella_core)
 deal_ii_setup_target(lamella)
 
 # Benchmarks: separate programs, not tests.
-foreach(bench wave_benchmark:lamella-benchmark flow_benchmark:lamella-flow-benchmark)
+foreach(bench wave_benchmark:lamella-benchmark flow_benchmark:lamella-flow-benchmark
+              foam_benchmark:lamella-foam-benchmark)
   string(REPLACE ":" ";" pair ${bench})
   list(GET pair 0 source)
   list(GET pair 1 target)

@@ -22,7 +22,8 @@ function(lamella_add_cases name)
   endforeach()
 endfunction()
 
-lamella_test_program(test_fem identities volumes mean_curvature generators readers)
+lamella_test_program(test_fem identities volumes mean_curvature generators readers
+  foam_operators foam_volumes foam_validation)
 
 # The FE core's unit tests once more with deal.II's assertions on.
 if(LAMELLA_DEBUG_TESTS)
@@ -30,7 +31,7 @@ if(LAMELLA_DEBUG_TESTS)
   target_link_libraries(test_fem.debug lamella_core_debug)
   target_compile_definitions(test_fem.debug PRIVATE LAMELLA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   deal_ii_setup_target(test_fem.debug DEBUG)
-  lamella_add_cases(test_fem.debug identities generators readers)
+  lamella_add_cases(test_fem.debug identities generators readers foam_operators foam_validation)
 endif()
 lamella_test_program(test_waves square_space square_fixed_wires sphere_space temporal_order stability energy_and_mass)
 
@@ -50,3 +51,6 @@ deal_ii_setup_target(test_render)
 add_test(NAME render COMMAND test_render)
 set_tests_properties(render PROPERTIES ENVIRONMENT "LAMELLA_RESULTS_DIR=${CMAKE_BINARY_DIR}/results")
 lamella_test_program(test_advection translation trajectory rotation_scalar rotation_vector bfecc_symmetry robustness)
+
+lamella_test_program(test_foam junction_constant junction_split junction_blob foam_mass three_films_equilibrium
+  fill_from_junction continuity)

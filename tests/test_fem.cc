@@ -2,17 +2,25 @@
 // (MODEL.md section 1), and the mesh readers and generators they run on.
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/sparse_direct.h>
 
 #include <lamella/base/errors.h>
 #include <lamella/fem/surface_fem.h>
 #include <lamella/mesh/generators.h>
+#include <lamella/mesh/junction_graph.h>
 #include <lamella/mesh/readers.h>
+#include <lamella/mesh/region_labels.h>
 
 #include "test_support.h"
 
 #include <fstream>
+#include <functional>
 #include <random>
+#include <set>
 
 using namespace lamella;
 using namespace lamella::testing;
@@ -312,6 +320,301 @@ namespace
     check("gmsh square frame: area 0.01 m^2", std::abs(frame_fem.total_area() - 0.01) < 1e-14,
           frame_fem.total_area(), "0.01");
   }
+
+  // --- foams ------------------------------------------------------------------
+
+  /// Two unit cubes side by side, [0,1]^3 (region 1) and [1,2]x[0,1]^2
+  /// (region 2), each face two triangles, each face split @p n x @p n; the
+  /// shared face x = 1 is the film between them, its rim a Plateau border.
+  /// Labels come from where the points just behind and in front of each
+  /// triangle lie.
+  SurfaceMesh double_cube(unsigned int n)
+  {
+    SurfaceMesh mesh;
+    const auto  add_face = [&](const dealii::Point<3> &o, const Tangent &u, const Tangent &v) {
+      SurfaceMesh face = rectangle(o, u, v, n, n, {0, 0, 0, 0});
+      const unsigned int first = mesh.n_vertices();
+      mesh.vertices.insert(mesh.vertices.end(), face.vertices.begin(), face.vertices.end());
+      for (auto tri : face.triangles)
+        {
+          for (auto &i : tri)
+            i += first;
+          mesh.triangles.push_back(tri);
+        }
+    };
+    const Tangent ex{{1, 0, 0}}, ey{{0, 1, 0}}, ez{{0, 0, 1}};
+    for (const double x0 : {0., 1.})
+      {
+        add_face({x0, 0, 0}, ey, ez);
+        if (x0 == 1.)
+          add_face({2, 0, 0}, ey, ez);
+        add_face({x0, 0, 0}, ex, ez);
+        add_face({x0, 1, 0}, ex, ez);
+        add_face({x0, 0, 0}, ex, ey);
+        add_face({x0, 0, 1}, ex, ey);
+      }
+    // Merge coincident vertices (faces were made one by one).
+    std::map<std::array<long, 3>, unsigned int> key;
+    std::vector<unsigned int>                   index(mesh.n_vertices());
+    std::vector<dealii::Point<3>>               unique;
+    for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+      {
+        const std::array<long, 3> k{{std::lround(1e6 * mesh.vertices[v][0]), std::lround(1e6 * mesh.vertices[v][1]),
+                                     std::lround(1e6 * mesh.vertices[v][2])}};
+        const auto it = key.emplace(k, unique.size());
+        if (it.second)
+          unique.push_back(mesh.vertices[v]);
+        index[v] = it.first->second;
+      }
+    mesh.vertices = unique;
+    for (auto &tri : mesh.triangles)
+      for (auto &i : tri)
+        i = index[i];
+    const auto region = [](const dealii::Point<3> &p) {
+      if (p[1] <= 0 || p[1] >= 1 || p[2] <= 0 || p[2] >= 1 || p[0] <= 0 || p[0] >= 2)
+        return 0;
+      return p[0] < 1 ? 1 : 2;
+    };
+    for (const auto &tri : mesh.triangles)
+      {
+        const auto   &x = mesh.vertices;
+        Tangent       normal = dealii::cross_product_3d(x[tri[1]] - x[tri[0]], x[tri[2]] - x[tri[0]]);
+        normal /= normal.norm();
+        const dealii::Point<3> c = (x[tri[0]] + x[tri[1]] + x[tri[2]]) / 3.;
+        mesh.regions.push_back({{region(c - 1e-3 * normal), region(c + 1e-3 * normal)}});
+      }
+    return mesh;
+  }
+
+  /// Moves every vertex randomly by up to @p amount (times the local size),
+  /// keeping the mesh valid for the identities (they hold on any mesh).
+  void jiggle(SurfaceMesh &mesh, double amount)
+  {
+    std::uniform_real_distribution<double> u(-amount, amount);
+    for (auto &v : mesh.vertices)
+      for (unsigned int d = 0; d < 3; ++d)
+        v[d] += u(random_engine);
+  }
+
+  SurfaceMesh three_films(unsigned int n)
+  {
+    SurfaceMesh mesh = film_fan({0, 0, 0}, Tangent{{0, 0, 0.1}}, {0, 2 * M_PI / 3, 4 * M_PI / 3}, 0.1, n, n);
+    validate_and_orient(mesh, "three films");
+    return mesh;
+  }
+
+  /// The assembled K of a foam against (a) the cotangent Laplacian summed
+  /// over every triangle at each edge, computed here from the angles, and
+  /// (b) deal.II's own condensation of the sheets' stiffness with the
+  /// copy = master constraints (AffineConstraints::distribute_local_to_global).
+  void foam_laplacian(const std::string &name, const SurfaceMesh &mesh)
+  {
+    const SurfaceFEM fem(mesh);
+    check(name + ": split into sheets with junction copies", fem.sheet_split() && fem.sheet_split()->n_copies() > 0,
+          fem.sheet_split() ? fem.sheet_split()->n_copies() : 0, "> 0 copies");
+    std::map<std::pair<unsigned int, unsigned int>, double> cot;
+    for (const auto &tri : mesh.triangles)
+      for (unsigned int k = 0; k < 3; ++k)
+        {
+          const unsigned int i = tri[(k + 1) % 3], j = tri[(k + 2) % 3];
+          const Tangent      a = mesh.vertices[i] - mesh.vertices[tri[k]], b = mesh.vertices[j] - mesh.vertices[tri[k]];
+          const double       w = 0.5 * (a * b) / dealii::cross_product_3d(a, b).norm();
+          cot[{i, j}] -= w;
+          cot[{j, i}] -= w;
+          cot[{i, i}] += w;
+          cot[{j, j}] += w;
+        }
+    double largest = 0, difference = 0;
+    for (const auto &[ij, value] : cot)
+      {
+        largest    = std::max(largest, std::abs(value));
+        difference = std::max(difference, std::abs(fem.stiffness_matrix().el(ij.first, ij.second) - value));
+      }
+    unsigned int entries = 0;
+    for (unsigned int i = 0; i < fem.n_dofs(); ++i)
+      for (auto it = fem.stiffness_matrix().begin(i); it != fem.stiffness_matrix().end(i); ++it)
+        entries += std::abs(it->value()) > 0 || cot.count({i, it->column()});
+    check(name + ": K = non-manifold cotangent Laplacian (sum over all films)",
+          difference <= 1e-13 * largest && entries == cot.size(), difference / largest, "<= 1e-13");
+
+    // deal.II's condensation on the sheets, restricted to the masters.
+    const auto                    &dofs = fem.dof_handler();
+    dealii::DynamicSparsityPattern dsp(dofs.n_dofs());
+    dealii::DoFTools::make_sparsity_pattern(dofs, dsp, fem.constraints(), false);
+    dealii::SparsityPattern sparsity;
+    sparsity.copy_from(dsp);
+    dealii::SparseMatrix<double> condensed(sparsity);
+    dealii::FEValues<2, 3>       fv(fem.mapping(), dofs.get_fe(), dealii::QGaussSimplex<2>(2),
+                                    dealii::update_gradients | dealii::update_JxW_values);
+    dealii::FullMatrix<double>                   local(3, 3);
+    std::vector<dealii::types::global_dof_index> indices(3);
+    for (const auto &cell : dofs.active_cell_iterators())
+      {
+        fv.reinit(cell);
+        local = 0;
+        for (unsigned int q = 0; q < fv.n_quadrature_points; ++q)
+          for (unsigned int i = 0; i < 3; ++i)
+            for (unsigned int j = 0; j < 3; ++j)
+              local(i, j) += fv.shape_grad(i, q) * fv.shape_grad(j, q) * fv.JxW(q);
+        cell->get_dof_indices(indices);
+        fem.constraints().distribute_local_to_global(local, indices, condensed);
+      }
+    double block = 0;
+    for (unsigned int i = 0; i < fem.n_dofs(); ++i)
+      for (auto it = condensed.begin(i); it != condensed.end(i); ++it)
+        if (it->column() < fem.n_dofs())
+          block = std::max(block, std::abs(it->value() - fem.stiffness_matrix().el(i, it->column())));
+    check(name + ": K = deal.II's condensation of the sheets (copy = master)", block <= 1e-13 * largest,
+          block / largest, "<= 1e-13");
+  }
+
+  void foam_operators()
+  {
+    SurfaceMesh fan = three_films(6);
+    jiggle(fan, 0.002);
+    validate_and_orient(fan, "jiggled three films");
+    foam_laplacian("three films at a border", fan);
+    exact_identities("three films at a border", fan);
+
+    SurfaceMesh cubes = double_cube(3);
+    validate_and_orient(cubes, "double cube");
+    jiggle(cubes, 0.02);
+    foam_laplacian("double cube (closed bubbles)", cubes);
+    exact_identities("double cube (closed bubbles)", cubes);
+
+    // The junction graph of each.
+    const JunctionGraph fan_graph(fan), cube_graph(cubes);
+    check("three films: 3 films, 1 border of 6 edges, 2 junction vertices (border meets wire)",
+          fan_graph.n_films() == 3 && fan_graph.n_borders == 1 && fan_graph.border_edges.size() == 6 &&
+            fan_graph.junction_vertices.size() == 2,
+          std::to_string(fan_graph.n_films()) + " films, " + std::to_string(fan_graph.n_borders) + " border(s), " +
+            std::to_string(fan_graph.border_edges.size()) + " border edges, " +
+            std::to_string(fan_graph.junction_vertices.size()) + " junction vertices");
+    check("double cube: 3 films, 1 closed border of 12 edges, no junction vertex",
+          cube_graph.n_films() == 3 && cube_graph.n_borders == 1 && cube_graph.border_edges.size() == 12 &&
+            cube_graph.junction_vertices.empty(),
+          std::to_string(cube_graph.n_films()) + " films, " + std::to_string(cube_graph.n_borders) + " border(s), " +
+            std::to_string(cube_graph.border_edges.size()) + " border edges");
+  }
+
+  /// Per-bubble air volumes on a foam: exact for the polyhedra (the double
+  /// cube's two unit cubes; on a jiggled, refined one, the same volumes as
+  /// tetrahedra from each bubble's own centre).
+  void foam_volumes()
+  {
+    SurfaceMesh cubes = double_cube(2);
+    validate_and_orient(cubes, "double cube");
+    for (auto &v : cubes.vertices)
+      v += Tangent{{0.3, -1.7, 2.9}}; // volumes do not depend on the origin
+    const auto exact = region_volumes(cubes);
+    check("double cube: bubble volumes 1 and 1", std::abs(exact[1] - 1) < 1e-14 && std::abs(exact[2] - 1) < 1e-14,
+          std::max(std::abs(exact[1] - 1), std::abs(exact[2] - 1)), "< 1e-14");
+
+    jiggle(cubes, 0.05);
+    refine_uniformly(cubes, 1);
+    validate_and_orient(cubes, "refined jiggled double cube");
+    const auto volume = region_volumes(cubes);
+    double     worst  = 0;
+    for (const int r : {1, 2})
+      {
+        dealii::Point<3> centre;
+        unsigned int     count = 0;
+        for (unsigned int t = 0; t < cubes.n_triangles(); ++t)
+          if (cubes.regions[t][0] == r || cubes.regions[t][1] == r)
+            for (const unsigned int v : cubes.triangles[t])
+              {
+                centre += cubes.vertices[v];
+                ++count;
+              }
+        centre /= count;
+        double tetrahedra = 0;
+        for (unsigned int t = 0; t < cubes.n_triangles(); ++t)
+          {
+            const auto  &x = cubes.vertices;
+            const auto  &v = cubes.triangles[t];
+            const double det =
+              dealii::cross_product_3d(x[v[0]] - centre, x[v[1]] - centre) * (x[v[2]] - centre) / 6;
+            tetrahedra += (cubes.regions[t][0] == r ? det : 0) - (cubes.regions[t][1] == r ? det : 0);
+          }
+        worst = std::max(worst, std::abs(volume[r] - tetrahedra) / tetrahedra);
+      }
+    check("jiggled refined double cube: bubble volumes = tetrahedra from each bubble's centre", worst < 1e-13, worst,
+          "< 1e-13");
+  }
+
+  /// A labelled mesh is checked against its geometry: every error is one
+  /// line naming the triangle, edge or region.
+  void foam_validation()
+  {
+    const auto expect_error = [](const std::string &name, const std::function<void()> &f, const std::string &needle) {
+      try
+        {
+          f();
+          check(name, false, "no error");
+        }
+      catch (const InputError &e)
+        {
+          const std::string what = e.what();
+          std::cout << "  message: " << what << "\n";
+          check(name, what.find(needle) != std::string::npos && what.find('\n') == std::string::npos,
+                "one line containing '" + needle + "'");
+        }
+    };
+    SurfaceMesh unlabelled = film_fan({0, 0, 0}, Tangent{{0, 0, 1}}, {0, 2, 4}, 1, 2, 2);
+    unlabelled.regions.clear();
+    expect_error("non-manifold edge without labels says how to supply them",
+                 [&] { validate_and_orient(unlabelled, "fan"); }, "Face labels");
+
+    SurfaceMesh cubes = double_cube(1);
+    std::swap(cubes.regions[3][0], cubes.regions[3][1]);
+    expect_error("labels that disagree with the orientation", [&] { validate_and_orient(cubes, "cubes"); },
+                 "disagree");
+
+    SurfaceMesh open = double_cube(1);
+    open.triangles.erase(open.triangles.begin(), open.triangles.begin() + 2); // cube 1's face x = 0
+    open.regions.erase(open.regions.begin(), open.regions.begin() + 2);
+    expect_error("a bubble that is not closed", [&] { validate_and_orient(open, "open cubes"); }, "region 1 is not closed");
+
+    SurfaceMesh twice = double_cube(1);
+    twice.triangles.push_back(twice.triangles[5]);
+    twice.regions.push_back(twice.regions[5]);
+    expect_error("duplicate triangles", [&] { validate_and_orient(twice, "cubes"); }, "duplicates");
+
+    SurfaceMesh inverted = double_cube(1);
+    for (auto &r : inverted.regions)
+      std::swap(r[0], r[1]);
+    expect_error("labels inverted everywhere (negative volumes)", [&] { validate_and_orient(inverted, "cubes"); },
+                 "disagree");
+
+    // The face-label file of the authors' format, with an OBJ.
+    const std::string obj = results_file("cubes.obj"), labels = results_file("cubes_flabel.txt");
+    {
+      const SurfaceMesh c = double_cube(1);
+      std::ofstream     o(obj), l(labels);
+      for (const auto &v : c.vertices)
+        o << "v " << v[0] << " " << v[1] << " " << v[2] << "\n";
+      for (const auto &t : c.triangles)
+        o << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+      l << "3\n" << c.n_triangles() << "\n";
+      for (const auto &r : c.regions)
+        l << r[0] << " " << r[1] << "\n";
+    }
+    SurfaceMesh read = read_obj(obj);
+    read.regions     = read_face_labels(labels, read.n_triangles());
+    validate_and_orient(read, obj);
+    const auto v = region_volumes(read);
+    check("OBJ + face labels: two bubbles of volume 1", std::abs(v[1] - 1) < 1e-12 && std::abs(v[2] - 1) < 1e-12,
+          v[1], "1");
+    const std::string bad = results_file("bad_flabel.txt");
+    std::ofstream(bad) << "3\n24\n1 0\n1 0\n1 x\n";
+    expect_error("face-label file: malformed line", [&] { read_face_labels(bad, 24); }, "bad_flabel.txt:5");
+    std::ofstream(bad) << "3\n23\n";
+    expect_error("face-label file: wrong face count", [&] { read_face_labels(bad, 24); }, "bad_flabel.txt:2");
+    std::ofstream(bad) << "3\n1\n1 7\n";
+    expect_error("face-label file: region out of range", [&] { read_face_labels(bad, 1); }, "region 7");
+    std::ofstream(bad) << "3\n2\n1 0\n";
+    expect_error("face-label file: too short", [&] { read_face_labels(bad, 2); }, "ends");
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -322,5 +625,8 @@ int main(int argc, char **argv)
                     {"volumes", volumes},
                     {"mean_curvature", mean_curvature},
                     {"generators", generators},
-                    {"readers", readers}});
+                    {"readers", readers},
+                    {"foam_operators", foam_operators},
+                    {"foam_volumes", foam_volumes},
+                    {"foam_validation", foam_validation}});
 }

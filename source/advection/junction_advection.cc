@@ -93,8 +93,15 @@ namespace lamella
       }
 
     // Eq. 29: the other films on the border whose flow enters it (leaves
-    // it, for a forward trace), by flux.
+    // it, for a forward trace), by flux. (A seam of the sheets is no
+    // border: the path stops there as at a wire.)
     const int    border = border_of[3 * location.triangle + w.edge];
+    if (border < 0)
+      {
+        summary.wire = true;
+        paths.push_back({location, weight, transport});
+        return;
+      }
     const double sign   = backward ? 1 : -1;
     Candidate    found[8];
     unsigned int n = 0;

@@ -11,7 +11,9 @@
 #include <gmsh.h>
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <map>
 #include <random>
 #include <sstream>
 #include <unordered_map>
@@ -42,8 +44,9 @@ namespace lamella
       return region;
     }
 
-    /// N spheres in one connected cluster: each new one overlaps a random
-    /// earlier one, and no sphere holds another's centre.
+    /// N spheres in one compact cluster: each new one overlaps an earlier
+    /// one, holds no other's centre, and is the closest to the first bubble
+    /// of a few random candidates (a heap of bubbles rather than a chain).
     std::vector<Sphere> random_cluster(unsigned int n, const dealii::Point<3> &center, double r_min, double r_max,
                                        unsigned int seed)
     {
@@ -51,26 +54,42 @@ namespace lamella
       std::uniform_real_distribution<double> uniform(0, 1), radius(r_min, r_max);
       std::normal_distribution<double>       normal;
       std::vector<Sphere>                    spheres{{center, radius(random)}};
-      for (unsigned int attempt = 0; spheres.size() < n; ++attempt)
+      const auto fits = [&](const Sphere &s) {
+        for (const auto &o : spheres)
+          {
+            // No centre inside another bubble, and no near-tangency (it
+            // makes sliver fragments gmsh cannot resolve).
+            const double d = s.center.distance(o.center), touch = o.radius + s.radius;
+            if (!(d > 1.05 * std::max(o.radius, s.radius)) || std::abs(d - touch) < 0.05 * touch)
+              return false;
+          }
+        return true;
+      };
+      unsigned int attempts = 0;
+      while (spheres.size() < n)
         {
-          if (attempt > 1000 * n)
-            throw InputError("could not place " + std::to_string(n) +
-                             " bubbles without one holding another's centre; widen the radius range");
-          const Sphere        &host = spheres[unsigned(uniform(random) * spheres.size()) % spheres.size()];
-          dealii::Tensor<1, 3> u;
-          for (unsigned int d = 0; d < 3; ++d)
-            u[d] = normal(random);
-          u /= u.norm();
-          const double r = radius(random);
-          const Sphere s{host.center + (0.75 * (host.radius + r)) * u, r};
-          bool         fits = true;
-          for (const auto &o : spheres)
+          Sphere best{center, 0};
+          double best_distance = std::numeric_limits<double>::infinity();
+          for (unsigned int candidate = 0; candidate < 16; ++candidate)
             {
-              const double d = s.center.distance(o.center);
-              fits           = fits && d > 1.05 * std::max(o.radius, s.radius) && d > std::abs(o.radius - s.radius);
+              if (++attempts > 2000 * n)
+                throw InputError("could not place " + std::to_string(n) +
+                                 " bubbles without one holding another's centre; widen the radius range");
+              const Sphere        &host = spheres[unsigned(uniform(random) * spheres.size()) % spheres.size()];
+              dealii::Tensor<1, 3> u;
+              for (unsigned int d = 0; d < 3; ++d)
+                u[d] = normal(random);
+              u /= u.norm();
+              const double r = radius(random);
+              const Sphere s{host.center + (0.75 * (host.radius + r)) * u, r};
+              if (fits(s) && s.center.distance(center) < best_distance)
+                {
+                  best          = s;
+                  best_distance = s.center.distance(center);
+                }
             }
-          if (fits)
-            spheres.push_back(s);
+          if (best.radius > 0)
+            spheres.push_back(best);
         }
       return spheres;
     }
@@ -152,28 +171,56 @@ namespace lamella
     {
       GmshSession session;
       SurfaceMesh mesh;
-      try
+      // gmsh 4.8 fails on some small patches that hold a sphere's seam or
+      // pole ("impossible to mesh periodic surface"); spheres turned at
+      // random put those elsewhere. A few tries, deterministic from the
+      // sphere list.
+      std::mt19937 random(spheres.size());
+      std::string  error;
+      // The spheres each fragment volume lies in.
+      std::map<int, std::vector<unsigned int>> inside;
+      for (unsigned int attempt = 0; attempt < 4; ++attempt)
         {
-          gmsh::vectorpair volumes;
-          for (unsigned int i = 0; i < spheres.size(); ++i)
-            volumes.emplace_back(3, gmsh::model::occ::addSphere(spheres[i].center[0], spheres[i].center[1],
-                                                                spheres[i].center[2], spheres[i].radius));
-          if (volumes.size() > 1)
+          gmsh::clear();
+          gmsh::model::add("cluster");
+          try
             {
-              gmsh::vectorpair                fragments;
-              std::vector<gmsh::vectorpair> map;
-              gmsh::model::occ::fragment({volumes[0]}, gmsh::vectorpair(volumes.begin() + 1, volumes.end()),
-                                         fragments, map);
+              std::uniform_real_distribution<double> uniform(-1, 1);
+              gmsh::vectorpair                       volumes;
+              for (const auto &sphere : spheres)
+                {
+                  const auto &c   = sphere.center;
+                  const int   tag = gmsh::model::occ::addSphere(c[0], c[1], c[2], sphere.radius);
+                  gmsh::model::occ::rotate({{3, tag}}, c[0], c[1], c[2], uniform(random), uniform(random),
+                                           uniform(random) + 1e-3, M_PI * uniform(random));
+                  volumes.emplace_back(3, tag);
+                }
+              inside.clear();
+              if (volumes.size() > 1)
+                {
+                  gmsh::vectorpair              fragments;
+                  std::vector<gmsh::vectorpair> map;
+                  gmsh::model::occ::fragment({volumes[0]}, gmsh::vectorpair(volumes.begin() + 1, volumes.end()),
+                                             fragments, map);
+                  for (unsigned int i = 0; i < map.size(); ++i)
+                    for (const auto &[dim, tag] : map[i])
+                      inside[tag].push_back(i);
+                }
+              else
+                inside[volumes[0].second] = {0};
+              gmsh::model::occ::synchronize();
+              gmsh::option::setNumber("Mesh.MeshSizeMax", mesh_size);
             }
-          gmsh::model::occ::synchronize();
-          gmsh::option::setNumber("Mesh.MeshSizeMax", mesh_size);
-          gmsh::option::setNumber("Mesh.MeshSizeMin", 0.5 * mesh_size);
-          gmsh::model::mesh::generate(2);
+          catch (...)
+            {
+              throw InputError("bubble cluster: gmsh failed: " + GmshSession::last_error("unknown error"));
+            }
+          error = GmshSession::generate(2);
+          if (error.empty())
+            break;
         }
-      catch (...)
-        {
-          throw InputError("bubble cluster: gmsh failed: " + GmshSession::last_error("unknown error"));
-        }
+      if (!error.empty())
+        throw InputError("bubble cluster: gmsh could not mesh it: " + error);
 
       std::unordered_map<std::size_t, unsigned int> index;
       {
@@ -186,9 +233,23 @@ namespace lamella
             mesh.vertices.emplace_back(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
           }
       }
-      // Each fragment surface separates two regions; probing just behind
-      // and in front of one of its triangles tells which. A surface with
-      // the same bubble on both sides (inside an overlap) is no film.
+      // Each fragment surface separates two fragment volumes (or one from
+      // the outside), whose sets of enclosing spheres differ by the sphere
+      // the surface lies on; its regions are those of the two volumes (the
+      // smallest sphere enclosing each). A surface with the same bubble on
+      // both sides, inside an overlap, is no film. Topology from gmsh's
+      // fragment map, so small patches are labelled as surely as large ones.
+      const auto region_of = [&](const std::vector<unsigned int> &set) {
+        int    region = 0;
+        double best   = std::numeric_limits<double>::infinity();
+        for (const unsigned int i : set)
+          if (spheres[i].radius < best)
+            {
+              best   = spheres[i].radius;
+              region = i + 1;
+            }
+        return region;
+      };
       gmsh::vectorpair surfaces;
       gmsh::model::getEntities(surfaces, 2);
       for (const auto &[dim, tag] : surfaces)
@@ -197,19 +258,33 @@ namespace lamella
           gmsh::model::mesh::getElementsByType(2, element_tags, nodes, tag);
           if (nodes.empty())
             continue;
-          const auto &p = mesh.vertices;
-          const std::array<unsigned int, 3> first{{index.at(nodes[0]), index.at(nodes[1]), index.at(nodes[2])}};
-          dealii::Tensor<1, 3> n = dealii::cross_product_3d(p[first[1]] - p[first[0]], p[first[2]] - p[first[0]]);
-          n /= n.norm();
-          const dealii::Point<3> c = (p[first[0]] + p[first[1]] + p[first[2]]) / 3.;
-          const double           probe = 1e-3 * mesh_size;
-          const std::array<int, 2> regions{{region_at(spheres, c - probe * n), region_at(spheres, c + probe * n)}};
-          if (regions[0] == regions[1])
+          std::vector<int> up, down;
+          gmsh::model::getAdjacencies(dim, tag, up, down);
+          std::vector<unsigned int> a = up.empty() ? std::vector<unsigned int>() : inside[up[0]];
+          std::vector<unsigned int> b = up.size() < 2 ? std::vector<unsigned int>() : inside[up[1]];
+          std::sort(a.begin(), a.end());
+          std::sort(b.begin(), b.end());
+          std::vector<unsigned int> crossed;
+          std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(crossed));
+          if (crossed.size() != 1)
+            throw InputError("bubble cluster: gmsh's surface " + std::to_string(tag) +
+                             " does not separate two fragments of one sphere; move the bubbles apart a little");
+          const unsigned int k = crossed[0];
+          const bool         a_inside = std::binary_search(a.begin(), a.end(), k);
+          const int          inner = region_of(a_inside ? a : b), outer = region_of(a_inside ? b : a);
+          const auto        &p      = mesh.vertices;
+          const auto         corner = [&](unsigned int e) { return index.at(nodes[e]); };
+          const Sphere      &on     = spheres[k];
+          if (inner == outer)
             continue;
           for (unsigned int e = 0; e + 3 <= nodes.size(); e += 3)
             {
-              mesh.triangles.push_back({{index.at(nodes[e]), index.at(nodes[e + 1]), index.at(nodes[e + 2])}});
-              mesh.regions.push_back(regions);
+              const std::array<unsigned int, 3> tri{{corner(e), corner(e + 1), corner(e + 2)}};
+              const dealii::Tensor<1, 3>        n =
+                dealii::cross_product_3d(p[tri[1]] - p[tri[0]], p[tri[2]] - p[tri[0]]);
+              const bool outward = n * (p[tri[0]] - on.center) > 0;
+              mesh.triangles.push_back(tri);
+              mesh.regions.push_back(outward ? std::array<int, 2>{{inner, outer}} : std::array<int, 2>{{outer, inner}});
             }
         }
       return mesh;

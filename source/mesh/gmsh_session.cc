@@ -27,6 +27,31 @@ namespace lamella
       }
   }
 
+  std::string GmshSession::generate(int dim)
+  {
+    gmsh::logger::stop();
+    gmsh::logger::start(); // a fresh log: only this meshing's errors
+    gmsh::option::setNumber("General.AbortOnError", 0);
+    std::string error;
+    try
+      {
+        gmsh::model::mesh::generate(dim);
+      }
+    catch (...)
+      {
+        error = last_error("unknown error");
+      }
+    gmsh::option::setNumber("General.AbortOnError", 2);
+    if (!error.empty())
+      return error;
+    std::vector<std::string> log;
+    gmsh::logger::get(log);
+    for (const auto &line : log)
+      if (line.rfind("Error", 0) == 0)
+        return collapse_whitespace(line);
+    return "";
+  }
+
   std::string GmshSession::last_error(const std::string &fallback)
   {
     std::string error;

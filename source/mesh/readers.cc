@@ -173,14 +173,8 @@ namespace lamella
     std::vector<int> types;
     gmsh::model::mesh::getElementTypes(types, 2);
     if (types.empty())
-      try
-        {
-          gmsh::model::mesh::generate(2);
-        }
-      catch (...)
-        {
-          throw InputError(file_name + ": gmsh could not mesh it: " + GmshSession::last_error("unknown error"));
-        }
+      if (const std::string error = GmshSession::generate(2); !error.empty())
+        throw InputError(file_name + ": gmsh could not mesh it: " + error);
 
     SurfaceMesh                                    mesh;
     std::unordered_map<std::size_t, unsigned int> index;

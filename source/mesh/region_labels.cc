@@ -65,8 +65,10 @@ namespace lamella
             const unsigned int t   = edges.triangle[i];
             const auto        &tri = mesh.triangles[t];
             // The fin's direction: from the edge to the opposite vertex,
-            // perpendicular to the edge.
-            dealii::Tensor<1, 3> d = x[tri[edges.opposite[i]]] - x[a];
+            // perpendicular to the edge. (Found by value: orienting the
+            // films may have reordered the triangle's vertices.)
+            const unsigned int   opposite = tri[0] != a && tri[0] != b ? tri[0] : (tri[1] != a && tri[1] != b ? tri[1] : tri[2]);
+            dealii::Tensor<1, 3> d        = x[opposite] - x[a];
             d -= (d * axis) * axis;
             d /= d.norm();
             if (fins.empty())

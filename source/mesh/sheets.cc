@@ -1,5 +1,7 @@
 #include <lamella/mesh/sheets.h>
 
+#include <algorithm>
+#include <array>
 #include <numeric>
 
 namespace lamella
@@ -20,13 +22,52 @@ namespace lamella
       const auto &tri = mesh.triangles[t];
       return 3 * t + (tri[0] == v ? 0 : (tri[1] == v ? 1 : 2));
     };
-    for (unsigned int e = 0; e < edges.n_edges(); ++e)
-      if (edges.valence(e) == 2)
-        {
-          const unsigned int t1 = edges.triangle[edges.offset[e]], t2 = edges.triangle[edges.offset[e] + 1];
-          for (const unsigned int v : edges.vertices[e])
-            parent[find(corner(t1, v))] = find(corner(t2, v));
-        }
+    // Manifold edges cut as seams (below): they do not join corners.
+    std::vector<bool> seam(edges.n_edges(), false);
+    const auto        join_fans = [&]() {
+      std::iota(parent.begin(), parent.end(), 0u);
+      for (unsigned int e = 0; e < edges.n_edges(); ++e)
+        if (edges.valence(e) == 2 && !seam[e])
+          {
+            const unsigned int t1 = edges.triangle[edges.offset[e]], t2 = edges.triangle[edges.offset[e] + 1];
+            for (const unsigned int v : edges.vertices[e])
+              parent[find(corner(t1, v))] = find(corner(t2, v));
+          }
+    };
+    join_fans();
+    // A film that touches itself along a single border edge (two bubbles
+    // kissing along one edge, as remeshed foams have) reaches the edge
+    // through two triangles whose corners are one fan at both ends: the
+    // sheet would not be manifold there. Such a triangle is cut free at
+    // one end along its other edge there (a seam); the copies stay glued
+    // by the constraints, so the operators do not change.
+    for (bool collided = true; collided;)
+      {
+        collided = false;
+        for (unsigned int e = 0; e < edges.n_edges(); ++e)
+          {
+            if (edges.valence(e) < 3)
+              continue;
+            const unsigned int a = edges.vertices[e][0], b = edges.vertices[e][1];
+            std::vector<std::array<unsigned int, 2>> pairs;
+            for (unsigned int i = edges.offset[e]; i < edges.offset[e + 1]; ++i)
+              {
+                const unsigned int t = edges.triangle[i];
+                const std::array<unsigned int, 2> pair{{find(corner(t, a)), find(corner(t, b))}};
+                if (std::find(pairs.begin(), pairs.end(), pair) == pairs.end())
+                  {
+                    pairs.push_back(pair);
+                    continue;
+                  }
+                const auto        &tri = mesh.triangles[t];
+                const unsigned int c   = tri[0] != a && tri[0] != b ? tri[0] : (tri[1] != a && tri[1] != b ? tri[1] : tri[2]);
+                seam[edges.find(a, c)] = true;
+                collided               = true;
+              }
+          }
+        if (collided)
+          join_fans();
+      }
 
     // Number the fans: a vertex's first fan keeps its index, the others are
     // copies appended in vertex order.

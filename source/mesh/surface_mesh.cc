@@ -181,9 +181,8 @@ namespace lamella
   {
     struct Half
     {
-      unsigned int  lo, hi, triangle;
-      unsigned char k;
-      bool          operator<(const Half &o) const
+      unsigned int lo, hi, triangle;
+      bool         operator<(const Half &o) const
       {
         return lo < o.lo || (lo == o.lo && (hi < o.hi || (hi == o.hi && triangle < o.triangle)));
       }
@@ -191,14 +190,13 @@ namespace lamella
     std::vector<Half> halves;
     halves.reserve(3 * mesh.n_triangles());
     for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
-      for (unsigned char k = 0; k < 3; ++k)
+      for (unsigned int k = 0; k < 3; ++k)
         {
-          const unsigned int a = mesh.triangles[t][(k + 1) % 3], b = mesh.triangles[t][(k + 2) % 3];
-          halves.push_back({std::min(a, b), std::max(a, b), t, k});
+          const unsigned int a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
+          halves.push_back({std::min(a, b), std::max(a, b), t});
         }
     std::sort(halves.begin(), halves.end());
     triangle.reserve(halves.size());
-    opposite.reserve(halves.size());
     for (unsigned int i = 0; i < halves.size(); ++i)
       {
         if (i == 0 || halves[i].lo != halves[i - 1].lo || halves[i].hi != halves[i - 1].hi)
@@ -207,7 +205,6 @@ namespace lamella
             offset.push_back(i);
           }
         triangle.push_back(halves[i].triangle);
-        opposite.push_back(halves[i].k);
       }
     offset.push_back(halves.size());
   }

@@ -17,5 +17,10 @@ namespace lamella
 
     /// gmsh's last error message (one line), or @p fallback.
     static std::string last_error(const std::string &fallback);
+
+    /// Meshes in @p dim dimensions. gmsh meshes surfaces in OpenMP regions,
+    /// where an exception would terminate the program, so errors are not
+    /// thrown there but read from the log: an empty string means success.
+    static std::string generate(int dim);
   };
 } // namespace lamella

@@ -17,7 +17,11 @@ namespace lamella
   /// film becomes a manifold sheet bounded by its wires and Plateau borders.
   /// Sheet vertex v < n_model_vertices is model vertex v (its first fan);
   /// the copies follow, each with its master. Border edges are boundary
-  /// edges of every sheet on them, with id plateau_border_id.
+  /// edges of every sheet on them, with id plateau_border_id. Where a film
+  /// touches itself along a single border edge (bubbles kissing along one
+  /// edge) one of its triangles is cut free along a neighbouring manifold
+  /// edge (a seam, a boundary of the sheet without id): the operators do
+  /// not see it (the copies are glued), traces stop there as at a wire.
   struct SheetSplit
   {
     SurfaceMesh               mesh;

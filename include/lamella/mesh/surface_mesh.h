@@ -47,15 +47,14 @@ namespace lamella
 
   /// Every undirected edge of a mesh once, with the triangles that use it:
   /// edge e joins vertices[e] (lower index first) and is used by
-  /// triangle[offset[e]] .. triangle[offset[e+1]-1], in whose vertex order
-  /// it is the edge opposite local vertex opposite[...]. Sorted by vertex
-  /// pair, so an edge is found by binary search.
+  /// triangle[offset[e]] .. triangle[offset[e+1]-1]. Sorted by vertex pair,
+  /// so an edge is found by binary search. Reordering a triangle's vertices
+  /// (orienting) keeps it valid; other edits need a new one.
   struct EdgeIncidence
   {
     std::vector<std::array<unsigned int, 2>> vertices;
     std::vector<unsigned int>                offset;
     std::vector<unsigned int>                triangle;
-    std::vector<unsigned char>               opposite;
 
     explicit EdgeIncidence(const SurfaceMesh &mesh);
     unsigned int n_edges() const { return vertices.size(); }

@@ -1,0 +1,121 @@
+// Cost of film flow on foams (issue: foams), ms per step:
+//  1. the authors' 10bubbles.obj with its face labels (../shared/meshes;
+//     read, never copied), coupled scheme, semi-Lagrangian advection with
+//     junction branching, each linear solver, on one core and on two;
+//  2. a gmsh bubble cluster of ~25k vertices (the paper: 0.59 s per frame
+//     for its 25k-vertex 100-bubble foam, flow only);
+//  3. the manifold giantBubble.obj for the record that a manifold scene
+//     builds no junction data (compare with lamella-flow-benchmark's figure
+//     from before foams existed, doc/benchmark.md).
+// Release build. Writes doc/data/foam_benchmark.csv.
+//
+//   lamella-foam-benchmark [--source-dir DIR] [--csv-dir DIR] [--steps N]
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
+
+#include <lamella/app/simulation.h>
+#include <lamella/base/errors.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+using namespace lamella;
+
+namespace
+{
+  struct Timing
+  {
+    double       ms_per_step, advection_ms, scheme_ms;
+    unsigned int vertices, triangles;
+  };
+
+  Timing run(const std::string &scene, std::vector<std::string> o)
+  {
+    o.insert(o.end(), {"Output/Directory=", "Output/Diagnostics interval=0", "Output/Progress=false"});
+    Simulation       sim(scene, o);
+    const RunSummary s = sim.run();
+    std::string      scheme_part;
+    for (const auto &[part, ms] : s.ms_per_step)
+      if (part.rfind("film flow: scheme", 0) == 0)
+        scheme_part = part;
+    return {s.ms_per_step.at("film flow"), s.ms_per_step.at("film flow: advection of u"),
+            s.ms_per_step.at(scheme_part), sim.state().mesh.n_vertices(), sim.state().mesh.n_triangles()};
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
+  std::string  src = ".", csv_dir = "doc/data";
+  unsigned int steps = 200;
+  for (int k = 1; k + 1 < argc; k += 2)
+    {
+      const std::string arg = argv[k];
+      if (arg == "--source-dir")
+        src = argv[k + 1];
+      else if (arg == "--csv-dir")
+        csv_dir = argv[k + 1];
+      else if (arg == "--steps")
+        steps = std::stoul(argv[k + 1]);
+      else
+        {
+          std::cerr << "usage: lamella-foam-benchmark [--source-dir DIR] [--csv-dir DIR] [--steps N]\n";
+          return 1;
+        }
+    }
+  try
+    {
+      std::filesystem::create_directories(csv_dir);
+      std::ofstream csv(csv_dir + "/foam_benchmark.csv");
+      csv << "mesh,vertices,triangles,solver,threads,ms_per_step,advection_ms,scheme_ms\n";
+      const auto case_row = [&](const std::string &name, const std::string &scene,
+                                const std::vector<std::string> &overrides, const std::string &solver) {
+        for (const unsigned int threads : {1u, 2u})
+          {
+            dealii::MultithreadInfo::set_thread_limit(threads);
+            auto o = overrides;
+            o.insert(o.end(), {"Linear solver/Method=" + solver, "Simulation/End time=" + std::to_string(steps * 1e-3),
+                               "Simulation/Time step=0.001"});
+            const Timing t = run(scene, o);
+            std::cout << "  " << std::setw(28) << std::left << name << std::right << " " << std::setw(6) << solver
+                      << ", " << threads << " thread(s): " << std::fixed << std::setprecision(2) << t.ms_per_step
+                      << " ms/step (advection " << t.advection_ms << ", scheme " << t.scheme_ms << "), "
+                      << t.vertices << " vertices\n";
+            csv << name << "," << t.vertices << "," << t.triangles << "," << solver << "," << threads << ","
+                << t.ms_per_step << "," << t.advection_ms << "," << t.scheme_ms << "\n";
+          }
+      };
+
+      std::cout << "film flow, coupled scheme + semi-Lagrangian advection, " << steps << " steps of 1 ms:\n";
+      const std::string ten = src + "/../shared/meshes/10bubbles.obj";
+      if (std::filesystem::exists(ten))
+        for (const std::string solver : {"cg", "direct", "amg"})
+          case_row("10bubbles.obj", src + "/benchmarks/ten_bubbles.prm",
+                   {"Mesh/File/File name=" + ten,
+                    "Mesh/File/Face labels=" + src + "/../shared/meshes/10bubbles_flabel.txt"},
+                   solver);
+      else
+        std::cout << "  10bubbles.obj: " << ten << " not found, skipped\n";
+
+      for (const std::string solver : {"cg", "direct"})
+        case_row("gmsh cluster, 100 bubbles", src + "/prm/bubble_cluster.prm",
+                 {"Mesh/Bubble cluster/Number of bubbles=100", "Mesh/Bubble cluster/Radius range=0.01, 0.0175",
+                  "Mesh/Bubble cluster/Seed=1", "Mesh/Bubble cluster/Mesh size=0.0032", "Images/Interval=0"},
+                 solver);
+
+      const std::string giant = src + "/../shared/meshes/giantBubble.obj";
+      if (std::filesystem::exists(giant))
+        case_row("giantBubble.obj (manifold)", src + "/benchmarks/giant_bubble.prm", {"Mesh/File/File name=" + giant},
+                 "cg");
+    }
+  catch (const std::exception &e)
+    {
+      std::cerr << "lamella-foam-benchmark: " << e.what() << "\n";
+      return 1;
+    }
+  return 0;
+}

@@ -1,0 +1,444 @@
+// Verification on foams (non-manifold films): semi-Lagrangian traces
+// branching at Plateau borders (paper eq. 29) against cases with exact
+// answers, film mass per connected component over long runs, draining
+// through a border to the exponential profile, and filling from a junction.
+
+#include <deal.II/base/mpi.h>
+
+#include <lamella/advection/semi_lagrangian.h>
+#include <lamella/app/simulation.h>
+#include <lamella/base/errors.h>
+#include <lamella/mesh/generators.h>
+#include <lamella/mesh/junction_graph.h>
+#include <lamella/physics/film_forces.h>
+
+#include "test_support.h"
+
+#include <cmath>
+
+using namespace lamella;
+using namespace lamella::testing;
+
+namespace
+{
+  const std::string source_dir = LAMELLA_SOURCE_DIR;
+  const double      width      = 0.1;
+
+  /// Three 10 cm films at a vertical border along z, 120 degrees apart;
+  /// film k points along (cos a_k, sin a_k, 0), a_k = 2 pi k / 3.
+  struct Fan
+  {
+    SurfaceMesh                 mesh;
+    std::unique_ptr<SurfaceFEM> fem;
+    std::vector<unsigned int>   film; ///< per triangle
+    std::vector<Tangent>        out;  ///< per film: the direction away from the border
+
+    explicit Fan(unsigned int n)
+    {
+      const std::vector<double> angles = {0, 2 * M_PI / 3, 4 * M_PI / 3};
+      mesh = film_fan({0, 0, 0}, Tangent{{0, 0, width}}, angles, width, n, n);
+      validate_and_orient(mesh, "fan");
+      fem  = std::make_unique<SurfaceFEM>(mesh);
+      film = fem->junctions()->film_of_triangle;
+      for (const double a : angles)
+        out.push_back(Tangent{{std::cos(a), std::sin(a), 0}});
+    }
+
+    /// Distance of a point from the border.
+    static double distance(const dealii::Point<3> &p) { return std::hypot(p[0], p[1]); }
+
+    /// The film a vertex lies in (-1 on the border).
+    int film_of_vertex(unsigned int v) const
+    {
+      const auto &p = mesh.vertices[v];
+      if (distance(p) < 1e-12)
+        return -1;
+      for (unsigned int k = 0; k < 3; ++k)
+        if (std::abs(p[0] * out[k][1] - p[1] * out[k][0]) < 1e-12 && p[0] * out[k][0] + p[1] * out[k][1] > 0)
+          return k;
+      return -1;
+    }
+
+    /// P0 velocity: speed s_k away from the border in film k (negative:
+    /// towards it), plus @p along the border.
+    std::vector<Tangent> velocity(const std::array<double, 3> &speed, double along = 0) const
+    {
+      std::vector<Tangent> u(mesh.n_triangles());
+      for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+        u[t] = speed[film[t]] * out[film[t]] + Tangent{{0, 0, along}};
+      return u;
+    }
+
+    /// Liquid volume of film k: the P1 field integrated over its triangles.
+    double film_volume(const Vector &h, unsigned int k) const
+    {
+      double sum = 0;
+      for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+        if (film[t] == k)
+          {
+            const auto &v = mesh.triangles[t];
+            sum += fem->cell_areas()[t] * (h[v[0]] + h[v[1]] + h[v[2]]) / 3;
+          }
+      return sum;
+    }
+  };
+
+  /// A constant stays constant through junctions, for scalars and (on a
+  /// field that is constant in each film) for vectors: each trace's path
+  /// weights sum to one.
+  void junction_constant()
+  {
+    const Fan   fan(12);
+    // Two films flowing in, one out, and a flow along the border.
+    const auto  u  = fan.velocity({{-0.02, -0.007, 0.027}}, 0.006);
+    const double dt = 0.3;
+    for (const auto scheme : {AdvectionScheme::semi_lagrangian, AdvectionScheme::bfecc})
+      {
+        const std::string       name = scheme == AdvectionScheme::bfecc ? "BFECC" : "semi-Lagrangian";
+        SemiLagrangianAdvection advection(*fan.fem);
+        advection.prepare(u, dt, scheme);
+        Vector ones(fan.fem->n_dofs()), advected;
+        ones = 1;
+        advection.advect(ones, advected);
+        advected.add(-1, ones);
+        check(name + ": a constant through junctions stays constant", advected.linfty_norm() < 1e-14,
+              advected.linfty_norm(), "< 1e-14");
+        const auto &stats = advection.statistics();
+        double      worst = 0;
+        for (const auto *traces : {&advection.vertex_back_traces(), &advection.cell_back_traces()})
+          for (unsigned int i = 0; i + 1 < traces->path_begin.size(); ++i)
+            if (traces->branched(i))
+              {
+                double sum = 0;
+                for (unsigned int p = traces->path_begin[i]; p < traces->path_begin[i + 1]; ++p)
+                  sum += traces->paths[p].weight;
+                worst = std::max(worst, std::abs(sum - 1));
+              }
+        check(name + ": traces branched at the border (" + std::to_string(stats.branched) + "), weights sum to one",
+              stats.branched > 0 && worst < 1e-14, worst, "< 1e-14");
+      }
+  }
+
+  /// Two films flowing into the border (speeds 2U and U), one out of it
+  /// (3U): a back-trace from the outflow film that crosses the border
+  /// splits 2/3 : 1/3 (eq. 29), so a vertex there takes 2/3 h_A + 1/3 h_B,
+  /// and a triangle the flux-weighted mean of the two inflow vectors,
+  /// rotated into its own plane: 5/3 U away from the border.
+  void junction_split()
+  {
+    const unsigned int n = 10;
+    const Fan          fan(n);
+    const double       U = 0.01, cell = width / n;
+    const auto         u  = fan.velocity({{-2 * U, -U, 3 * U}});
+    const double       dt = 2.5 * cell / (3 * U);
+    SemiLagrangianAdvection advection(*fan.fem);
+    advection.prepare(u, dt, AdvectionScheme::semi_lagrangian);
+
+    Vector h(fan.fem->n_dofs());
+    for (unsigned int v = 0; v < h.size(); ++v)
+      h[v] = fan.film_of_vertex(v) == 0 ? 1 : (fan.film_of_vertex(v) == 1 ? 4 : 0);
+    Vector advected;
+    advection.advect(h, advected);
+    double       worst = 0;
+    unsigned int count = 0;
+    for (unsigned int v = 0; v < h.size(); ++v)
+      {
+        const auto &p = fan.mesh.vertices[v];
+        // One cell out in the outflow film, away from the wires: the trace
+        // lands 1.5 cells into both inflow films, where h is constant.
+        if (fan.film_of_vertex(v) == 2 && std::abs(Fan::distance(p) - cell) < 1e-9 && p[2] > 1.5 * cell &&
+            p[2] < width - 1.5 * cell)
+          {
+            worst = std::max(worst, std::abs(advected[v] - 2));
+            ++count;
+          }
+      }
+    check("outflow film, one cell from the border: h = 2/3 h_A + 1/3 h_B = 2 (" + std::to_string(count) +
+            " vertices)",
+          count > 0 && worst < 1e-13, worst, "< 1e-13");
+
+    std::vector<Tangent> advected_u;
+    advection.advect(u, advected_u);
+    double       vector_error = 0;
+    unsigned int branched     = 0;
+    for (unsigned int t = 0; t < fan.mesh.n_triangles(); ++t)
+      if (fan.film[t] == 2 && advection.cell_back_traces().branched(t))
+        {
+          const auto &v = fan.mesh.triangles[t];
+          double      z = 0, r = 0;
+          for (const unsigned int i : v)
+            {
+              z += fan.mesh.vertices[i][2] / 3;
+              r += Fan::distance(fan.mesh.vertices[i]) / 3;
+            }
+          if (z < 1.5 * cell || z > width - 1.5 * cell)
+            continue;
+          ++branched;
+          vector_error = std::max(vector_error, (advected_u[t] - (5. / 3 * U) * fan.out[2]).norm() / U);
+        }
+    check("outflow film: branched P0 vectors = 5/3 U away from the border, in its plane (" +
+            std::to_string(branched) + " triangles)",
+          branched > 0 && vector_error < 1e-12, vector_error, "< 1e-12 (relative)");
+  }
+
+  /// A blob carried by one film into a border where the flow leaves into
+  /// two films at speeds U/3 and 2U/3: it crosses into both, and each
+  /// takes the share of its speed, 1/3 and 2/3 of the blob's liquid.
+  void junction_blob()
+  {
+    const unsigned int n = 60;
+    const Fan          fan(n);
+    const double       U = 0.01;
+    const auto         u  = fan.velocity({{-U, U / 3, 2 * U / 3}});
+    const double       dt = (width / n) / U;
+    SemiLagrangianAdvection advection(*fan.fem);
+    advection.prepare(u, dt, AdvectionScheme::bfecc);
+
+    Vector h(fan.fem->n_dofs());
+    for (unsigned int v = 0; v < h.size(); ++v)
+      if (fan.film_of_vertex(v) == 0)
+        {
+          const auto  &p = fan.mesh.vertices[v];
+          const double s = (Fan::distance(p) - 0.3 * width) / (0.15 * width);
+          h[v]           = s * s < 1 ? std::pow(std::cos(0.5 * M_PI * s), 2) : 0;
+        }
+    const double blob = fan.film_volume(h, 0);
+    // Until the blob has left film A: its far edge at 0.45 width, plus two cells.
+    const unsigned int steps = std::ceil((0.45 * width + 2 * width / n) / (U * dt));
+    Vector             next;
+    for (unsigned int k = 0; k < steps; ++k)
+      {
+        advection.advect(h, next);
+        h.swap(next);
+      }
+    const double a = fan.film_volume(h, 0) / blob, b = fan.film_volume(h, 1) / blob,
+                 c = fan.film_volume(h, 2) / blob;
+    std::cout << "  after " << steps << " steps: liquid in A " << a << ", B " << b << ", C " << c
+              << " of the blob's\n";
+    check("the blob has left film A", std::abs(a) < 0.01, a, "< 1 %");
+    check("film B (speed U/3) takes 1/3 of the blob", std::abs(b - 1. / 3) < 0.02, b, "1/3 +- 0.02");
+    check("film C (speed 2U/3) takes 2/3 of the blob", std::abs(c - 2. / 3) < 0.02, c, "2/3 +- 0.02");
+  }
+
+  /// Film mass per connected component over 1000 steps on the cluster and
+  /// the three-film frame: coupled to round-off, split with its correction.
+  void foam_mass()
+  {
+    const std::string cluster = source_dir + "/prm/bubble_cluster.prm";
+    const std::string films   = source_dir + "/prm/three_films.prm";
+    const auto        drift   = [](const std::string &scene, const std::vector<std::string> &o) {
+      Simulation sim(scene, quiet(o));
+      return sim.run().final.mass_drift;
+    };
+    const std::vector<std::string> coarse = {"Mesh/Bubble cluster/Mesh size=0.008"};
+    auto coupled = coarse;
+    coupled.insert(coupled.end(), {"Simulation/Time step=0.003", "Simulation/End time=3"});
+    const double c1 = drift(cluster, coupled);
+    check("cluster, coupled: relative mass drift (worst component) over 1000 steps", c1 <= 1e-13, c1, "<= 1e-13");
+    auto split = coarse;
+    // The split scheme's explicit wave step needs c dt below the smallest
+    // triangles: a slower wave (sigma_f = 10 N/m) for a usable dt.
+    split.insert(split.end(), {"Film flow/Scheme=split", "Physics/Flow tension=10", "Simulation/Time step=0.0005",
+                               "Simulation/End time=0.5"});
+    const double s1 = drift(cluster, split);
+    check("cluster, split + correction: relative mass drift over 1000 steps", s1 <= 1e-12, s1, "<= 1e-12");
+    const double c2 =
+      drift(films, {"Mesh/Global refinements=1", "Simulation/Time step=0.003", "Simulation/End time=3"});
+    check("three films, coupled: relative mass drift over 1000 steps", c2 <= 1e-13, c2, "<= 1e-13");
+    const double s2 = drift(films, {"Mesh/Global refinements=1", "Film flow/Scheme=split", "Physics/Flow tension=10",
+                                    "Simulation/Time step=0.0005", "Simulation/End time=0.5"});
+    check("three films, split + correction: relative mass drift over 1000 steps", s2 <= 1e-12, s2, "<= 1e-12");
+  }
+
+  /// Each of the three films settles to the exponential h0 exp(-z/l), one
+  /// h0 for all (the thickness is continuous through the border), at
+  /// second order in the mesh size: 8^2 .. 64^2 squares per film.
+  void three_films_equilibrium()
+  {
+    const std::string films = source_dir + "/prm/three_films.prm";
+    std::vector<double> n, error;
+    std::map<std::string, std::vector<double>> per_film;
+    for (const unsigned int r : {0u, 1u, 2u, 3u})
+      {
+        Simulation sim(films, quiet({"Mesh/Global refinements=" + std::to_string(r), "Film flow/Damping rate=40",
+                                     "Simulation/End time=2", "Simulation/Time step=0.005"}));
+        const RunSummary s = sim.run();
+        n.push_back(8 << r);
+        error.push_back(s.final.l2_error_nm);
+        // The RMS error film by film.
+        const auto  &state = sim.state();
+        const auto  &film  = state.fem->junctions()->film_of_triangle;
+        const double c2 = state.material.wave_speed_squared(), L = 0.1, g = 9.81, H = 500e-9;
+        const auto   exact = [&](const dealii::Point<3> &p) {
+          return H * (L * g / c2) * std::exp(-p[2] * g / c2) / (1 - std::exp(-L * g / c2));
+        };
+        std::array<double, 3> sum{}, area{};
+        for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
+          for (const unsigned int v : state.mesh.triangles[t])
+            {
+              const double d = state.thickness[v] - exact(state.mesh.vertices[v]);
+              sum[film[t]] += state.fem->cell_areas()[t] / 3 * d * d;
+              area[film[t]] += state.fem->cell_areas()[t] / 3;
+            }
+        for (unsigned int k = 0; k < 3; ++k)
+          per_film["film_" + std::to_string(k) + "_nm"].push_back(1e9 * std::sqrt(sum[k] / area[k]));
+      }
+    const auto p = convergence_table("Three films at a border draining to h0 exp(-z/l) (l = 3 cm): RMS error [nm]",
+                                     "foam_three_films_equilibrium.csv", "cells_per_side", n, error, per_film);
+    check("three films: equilibrium order (16->32)", p[2] >= 1.8, p[2], ">= 1.8");
+    check("three films: equilibrium order (32->64)", p[3] >= 1.8, p[3], ">= 1.8");
+    double lo = 1e300, hi = 0;
+    for (const auto &[name, e] : per_film)
+      {
+        const auto q = orders(n, e);
+        check(name + ": order (32->64)", q[3] >= 1.8, q[3], ">= 1.8");
+        lo = std::min(lo, e[3]);
+        hi = std::max(hi, e[3]);
+      }
+    check("the three films reach the same profile (errors on 64x64 within 1 %)", hi < 1.01 * lo, hi / lo, "< 1.01");
+  }
+
+  /// A thin film between two thicker ones, no gravity: the coupled scheme
+  /// fills it from the border, the only way in; liquid is exchanged, none
+  /// created, and early on the change in the thin film is confined to
+  /// within the distance a thickness wave has travelled from the border.
+  void fill_from_junction()
+  {
+    const std::string films = source_dir + "/prm/three_films.prm";
+    const auto        run   = [&](double end) {
+      auto sim = std::make_unique<Simulation>(
+        films, quiet({"Mesh/Global refinements=2", "Film flow/Gravity=0, 0, 0", "Film flow/Damping rate=5",
+                      "Initial conditions/Thickness=y > 1e-9 ? 300 : 700", "Analytic solution/Thickness=",
+                      "Simulation/Time step=0.001", "Simulation/End time=" + number(end)}));
+      sim->run();
+      return sim;
+    };
+    Simulation   start(films, quiet({"Mesh/Global refinements=2", "Initial conditions/Thickness=y > 1e-9 ? 300 : 700",
+                                     "Simulation/End time=0.001"}));
+    const auto  &s0   = start.state();
+    const auto  &film = s0.fem->junctions()->film_of_triangle;
+    // Film 0 is the one along +y (the thin one).
+    unsigned int thin = 0;
+    for (unsigned int t = 0; t < s0.mesh.n_triangles(); ++t)
+      if (s0.mesh.vertices[s0.mesh.triangles[t][0]][1] + s0.mesh.vertices[s0.mesh.triangles[t][1]][1] +
+            s0.mesh.vertices[s0.mesh.triangles[t][2]][1] >
+          1e-6)
+        thin = film[t];
+    const auto volumes = [&](const FilmState &s) {
+      std::array<double, 3> v{};
+      for (unsigned int t = 0; t < s.mesh.n_triangles(); ++t)
+        {
+          const auto &tri = s.mesh.triangles[t];
+          v[film[t]] += s.fem->cell_areas()[t] * (s.thickness[tri[0]] + s.thickness[tri[1]] + s.thickness[tri[2]]) / 3;
+        }
+      return v;
+    };
+    const auto   before = volumes(s0);
+    const double c      = std::sqrt(s0.material.wave_speed_squared());
+    const double t_early = 0.03, t_late = 1;
+    const auto   early = run(t_early), late = run(t_late);
+    const auto   after = volumes(late->state());
+    const double gained = after[thin] - before[thin];
+    double       lost = 0, total0 = 0, total1 = 0;
+    for (unsigned int k = 0; k < 3; ++k)
+      {
+        if (k != thin)
+          lost += before[k] - after[k];
+        total0 += before[k];
+        total1 += after[k];
+      }
+    std::cout << "  thin film: " << before[thin] * 1e9 << " -> " << after[thin] * 1e9
+              << " (volume, nm m^2); the others lost " << lost * 1e9 << "\n";
+    check("the thin film fills (gains > 10 % of its liquid in 1 s)", gained > 0.1 * before[thin], gained / before[thin],
+          "> 0.1");
+    check("what it gains the thick films lose, nothing created", std::abs(gained - lost) < 1e-12 * total0 &&
+            std::abs(total1 - total0) < 1e-13 * total0,
+          std::abs(total1 - total0) / total0, "< 1e-13");
+    // Early on: the change in the thin film against the distance from the border.
+    double near = 0, far = 0;
+    for (unsigned int v = 0; v < s0.mesh.n_vertices(); ++v)
+      {
+        const auto &p = s0.mesh.vertices[v];
+        if (!(p[1] > 1e-9))
+          continue;
+        const double change = std::abs(early->state().thickness[v] - s0.thickness[v]);
+        const double d      = std::hypot(p[0], p[1]);
+        if (d < c * t_early)
+          near = std::max(near, change);
+        if (d > 2.5 * c * t_early)
+          far = std::max(far, change);
+      }
+    check("filling starts at the border: change beyond 2.5 c t below 1 % of that within c t", far < 0.01 * near,
+          far / near, "< 0.01");
+  }
+
+  /// Thickness continuity through the borders of the cluster scene: at
+  /// equilibrium each film's flux c^2 grad h - h g_t vanishes, so at a
+  /// border the films' conormal fluxes, taken from the P0 gradients of the
+  /// triangles on it, must balance. Their net (the jump in the thickness
+  /// gradient across the border, in flux form), relative to the gravity
+  /// flux there, converges to zero as the cluster is refined.
+  void continuity()
+  {
+    const std::string cluster = source_dir + "/prm/bubble_cluster.prm";
+    std::vector<double> n, jump, spread;
+    for (const unsigned int r : {0u, 1u, 2u})
+      {
+        Simulation sim(cluster, quiet({"Mesh/Bubble cluster/Mesh size=0.008", "Mesh/Global refinements=" + std::to_string(r),
+                                       "Film flow/Damping rate=20", "Simulation/End time=1",
+                                       "Simulation/Time step=0.005"}));
+        sim.run();
+        const auto &s   = sim.state();
+        const auto &fem = *s.fem;
+        const double c2 = s.material.wave_speed_squared();
+        const Tangent g{{0, 0, -9.81}};
+        std::vector<Tangent> grad;
+        fem.gradient(s.thickness, grad);
+        double net2 = 0, scale2 = 0;
+        for (const auto &b : fem.junctions()->border_edges)
+          {
+            const auto  &x  = s.mesh.vertices;
+            const double he = 0.5 * (s.thickness[b.vertices[0]] + s.thickness[b.vertices[1]]);
+            Tangent      e  = x[b.vertices[1]] - x[b.vertices[0]];
+            e /= e.norm();
+            double net = 0, scale = 0;
+            for (const unsigned int t : b.triangles)
+              {
+                const Tangent &normal = fem.cell_normals()[t];
+                Tangent        nu     = dealii::cross_product_3d(e, normal); // in-plane, perpendicular to the edge
+                const auto    &v      = s.mesh.triangles[t];
+                const unsigned int o  = v[0] != b.vertices[0] && v[0] != b.vertices[1] ? v[0] : (v[1] != b.vertices[0] && v[1] != b.vertices[1] ? v[1] : v[2]);
+                if (nu * (x[o] - x[b.vertices[0]]) > 0)
+                  nu = -nu; // out of the triangle, through the edge
+                const Tangent gt = g - (g * normal) * normal;
+                net += (c2 * grad[t] - he * gt) * nu;
+                scale += std::abs(he * (gt * nu));
+              }
+            net2 += net * net;
+            scale2 += scale * scale;
+          }
+        n.push_back(1 << r);
+        jump.push_back(std::sqrt(net2 / scale2));
+        spread.push_back(s.fem->junctions()->border_edges.size());
+      }
+    const auto p = convergence_table("Cluster at equilibrium: net conormal flux through the borders (RMS over border "
+                                     "edges) relative to the gravity flux",
+                                     "foam_border_flux_jump.csv", "refinement_factor", n, jump,
+                                     {{"border_edges", spread}}, "relative_jump");
+    check("gradient jump across the borders converges (order, finest pair)", p.back() > 0.8, p.back(), "> 0.8");
+    check("gradient jump below 5 % of the gravity flux on the finest mesh", jump.back() < 0.05, jump.back(), "< 0.05");
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
+  return run_cases(argc, argv,
+                   {{"junction_constant", junction_constant},
+                    {"junction_split", junction_split},
+                    {"junction_blob", junction_blob},
+                    {"foam_mass", foam_mass},
+                    {"three_films_equilibrium", three_films_equilibrium},
+                    {"fill_from_junction", fill_from_junction},
+                    {"continuity", continuity}});
+}
