@@ -115,3 +115,24 @@ plot "< awk -F, '$2==\"direct\"' doc/data/flow_icospheres.csv" using 1:3 with li
      "< awk -F, '$2==\"cg\"' doc/data/flow_icospheres.csv" using 1:3 with linespoints lw 2 title "CG + Jacobi", \
      "< awk -F, '$2==\"cg\"' doc/data/flow_icospheres.csv" using 1:4 with linespoints lw 1 dt 2 title "of which: advection of u", \
      6.47 with lines dt 3 lc "black" title "giantBubble.obj (20,939 vertices): 6.5 ms (authors' code: 155.8 ms)"
+
+set output "doc/foam_convergence.png"
+set title "Three films at one Plateau border: RMS error against resolution"
+set xlabel "cells per side of each film"
+set ylabel "RMS error [nm]"
+set xrange [6:80]
+set key inside bottom left
+plot "doc/data/foam_three_films_equilibrium.csv" every ::1 using 1:2 with linespoints lw 2 title "draining equilibrium h0 exp(-z/l), coupled", \
+     "doc/data/foam_waves_symm.csv" every ::1 using 1:2 with linespoints lw 2 title "thickness wave, symmetric mode", \
+     "doc/data/foam_waves_mode.csv" every ::1 using 1:2 with linespoints lw 2 title "thickness wave, mode (1, -1, 0)", \
+     600*x**-2 with lines dt 2 lc "gray" title "order 2"
+
+set output "doc/foam_border_jump.png"
+set title "Ten-bubble cluster at equilibrium: net conormal flux through the Plateau borders"
+set xlabel "refinement factor (1:4 splits of the 8 mm gmsh mesh)"
+set ylabel "relative to the gravity flux (RMS over border edges)"
+set xrange [0.8:5]
+plot "doc/data/foam_border_flux_jump.csv" every ::1 using 1:2 with linespoints lw 2 title "measured", \
+     0.008*x**-1 with lines dt 2 lc "gray" title "order 1"
+set autoscale x
+set key top right

@@ -53,4 +53,4 @@ set_tests_properties(render PROPERTIES ENVIRONMENT "LAMELLA_RESULTS_DIR=${CMAKE_
 lamella_test_program(test_advection translation trajectory rotation_scalar rotation_vector bfecc_symmetry robustness)
 
 lamella_test_program(test_foam junction_constant junction_split junction_blob foam_mass three_films_equilibrium
-  fill_from_junction continuity)
+  fill_from_junction continuity foam_waves foam_solvers)

@@ -428,6 +428,75 @@ namespace
     check("gradient jump across the borders converges (order, finest pair)", p.back() > 0.8, p.back(), "> 0.8");
     check("gradient jump below 5 % of the gravity flux on the finest mesh", jump.back() < 0.05, jump.back(), "< 0.05");
   }
+
+  /// Thickness waves (eq. 24) across a border, against exact standing modes
+  /// of the three-film frame, with the distance r from the border: the
+  /// symmetric mode cos(pi r/W) in every film, and the mode sin(pi r/2W)
+  /// with amplitudes (1, -1, 0) in the three films, which needs the
+  /// junction's flux balance (the sum of the films' slopes at the border is
+  /// zero) to stand. Crank-Nicolson, half a period, second order in space.
+  void foam_waves()
+  {
+    const std::string films = source_dir + "/prm/three_films.prm";
+    const std::string r     = "sqrt(x^2+y^2)";
+    struct Mode
+    {
+      std::string name, shape;
+      double      k; ///< wave number [1/m]
+    };
+    const std::vector<Mode> modes = {
+      {"symmetric mode cos(pi r/W)", "cos(pi*" + r + "/0.1)", M_PI / 0.1},
+      {"mode sin(pi r/2W) x (1, -1, 0)", "sin(pi*" + r + "/0.2)*(y > 1e-9 ? 1 : (x < -1e-9 ? -1 : 0))", M_PI / 0.2}};
+    for (const auto &mode : modes)
+      {
+        std::vector<double> n, error;
+        for (const unsigned int refinement : {0u, 1u, 2u})
+          {
+            const double c    = 1, omega = c * mode.k, half_period = M_PI / omega;
+            const unsigned int steps = 100 << refinement;
+            Simulation sim(films, quiet({"Simulation/Stages=thickness waves", "Physics/Flow tension=1000",
+                                         "Mesh/Global refinements=" + std::to_string(refinement),
+                                         "Thickness waves/Integrator=crank nicolson",
+                                         "Thickness waves/Mass matrix=consistent",
+                                         "Initial conditions/Thickness=500+5*" + mode.shape,
+                                         "Analytic solution/Thickness=500+5*" + mode.shape + "*cos(" +
+                                           number(omega) + "*t)",
+                                         "Simulation/Time step=" + number(half_period / steps),
+                                         "Simulation/End time=" + number(half_period)}));
+            n.push_back(8 << refinement);
+            error.push_back(sim.run().final.l2_error_nm);
+          }
+        const auto p = convergence_table("Three films, thickness waves, " + mode.name +
+                                           ": RMS error after half a period [nm] (amplitude 5 nm)",
+                                         "foam_waves_" + std::string(mode.name.substr(0, 4)) + ".csv", "cells_per_side",
+                                         n, error);
+        check(mode.name + ": order (16->32)", p.back() > 1.8, p.back(), "> 1.8");
+        check(mode.name + ": error on 32x32 below 1 % of the amplitude", error.back() < 0.05, error.back(), "< 0.05 nm");
+      }
+  }
+
+  /// Every linear solver gives the same film on a foam (they solve the
+  /// same condensed system).
+  void foam_solvers()
+  {
+    const std::string films = source_dir + "/prm/three_films.prm";
+    std::map<std::string, Vector> h;
+    for (const std::string method : {"direct", "cg", "amg"})
+      {
+        Simulation sim(films, quiet({"Mesh/Global refinements=1", "Linear solver/Method=" + method,
+                                     "Simulation/End time=0.5"}));
+        sim.run();
+        h[method] = sim.state().thickness;
+      }
+    for (const std::string method : {"cg", "amg"})
+      {
+        Vector d = h[method];
+        d -= h["direct"];
+        const double relative = d.linfty_norm() / h["direct"].linfty_norm();
+        check(method + " matches the direct solve on the three-film foam (100 steps)", relative < 1e-9, relative,
+              "< 1e-9");
+      }
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -440,5 +509,7 @@ int main(int argc, char **argv)
                     {"foam_mass", foam_mass},
                     {"three_films_equilibrium", three_films_equilibrium},
                     {"fill_from_junction", fill_from_junction},
-                    {"continuity", continuity}});
+                    {"continuity", continuity},
+                    {"foam_waves", foam_waves},
+                    {"foam_solvers", foam_solvers}});
 }
