@@ -59,3 +59,52 @@ endforeach()
 
 enable_testing()
 add_subdirectory(tests)
+
+# --- Reliability switches (doc/reliability.md) -------------------------------
+# Applied to every project target at the end, so they hold for targets added
+# anywhere above.
+option(LAMELLA_WERROR "Treat compiler warnings in the project's own files as errors (tools/run test, CI)" OFF)
+# Files with known warnings that are being fixed: they still only warn.
+# Remove a file from the list once it compiles cleanly.
+set(LAMELLA_WERROR_EXEMPT source/mesh/generators.cc source/mesh/bubble_cluster.cc tests/test_fem.cc)
+option(LAMELLA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (tools/run sanitize)" OFF)
+option(LAMELLA_FUZZ "Also build the libFuzzer harnesses; needs clang (tools/run fuzz)" OFF)
+
+add_subdirectory(fuzz)
+
+# The long-run benchmark (not a test): 10^5 steps, drift, energy, memory.
+add_executable(lamella-long-run benchmarks/long_run.cc)
+target_link_libraries(lamella-long-run lamella_core)
+deal_ii_setup_target(lamella-long-run)
+
+function(lamella_targets_in dir out)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(sub ${subdirs})
+    lamella_targets_in(${sub} more)
+    list(APPEND targets ${more})
+  endforeach()
+  set(${out} ${targets} PARENT_SCOPE)
+endfunction()
+lamella_targets_in(${CMAKE_SOURCE_DIR} LAMELLA_TARGETS)
+
+foreach(target ${LAMELLA_TARGETS})
+  if(LAMELLA_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(LAMELLA_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+  if(LAMELLA_FUZZ AND NOT target MATCHES "^fuzz_[a-z]+$")
+    # The library and programs the harnesses run through are instrumented
+    # for coverage and checked by the sanitizers too.
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endforeach()
+foreach(file ${LAMELLA_WERROR_EXEMPT})
+  set_property(SOURCE ${CMAKE_SOURCE_DIR}/${file} DIRECTORY ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests
+               APPEND PROPERTY COMPILE_OPTIONS -Wno-error)
+endforeach()

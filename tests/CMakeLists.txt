@@ -42,6 +42,17 @@ add_executable(test_interference_colour interference_colour_test.cc)
 target_link_libraries(test_interference_colour lamella_core)
 deal_ii_setup_target(test_interference_colour)
 add_test(NAME interference_colour COMMAND test_interference_colour)
+
+# Reliability (doc/reliability.md): bit-identical restart, refused damaged
+# checkpoints, interruption by signals, SIGKILL at random instants.
+lamella_test_program(test_restart flow_coupled flow_split flow_bfecc_sphere waves_crank_nicolson
+  waves_symplectic transport mesh_from_checkpoint damaged)
+add_test(NAME interruption COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interruption_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
+add_test(NAME kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
+add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
+# A misspelt case name must fail, not pass with nothing run.
+add_test(NAME runner_rejects_unknown_case
+  COMMAND sh -c "\"$1\" bogus_case > /dev/null; [ $? -ne 0 ]" sh $<TARGET_FILE:test_waves>)
 lamella_test_program(test_flow draining_equilibrium draining_transient mass stability subsonic evaporation
   strong_drag thin_film solver_tolerance split_wave_velocity)
 

@@ -102,6 +102,46 @@ scene "$work/negative.prm" "subsection Initial conditions
 end"
 expect_error "negative initial thickness" 1 "must be positive" "$work/negative.prm"
 
+# Non-finite fields: every expression entry is evaluated where the model
+# samples it at t = 0; +-inf and NaN are refused with file:line.
+nonfinite() { # nonfinite NAME NEEDLE TEXT [ARGS...]
+  local name=$1 needle=$2 text=$3
+  shift 3
+  scene "$work/$name.prm" "$text"
+  expect_error "non-finite $name" 1 "$needle" "$work/$name.prm" "$@"
+}
+nonfinite thickness_inf "thickness_inf.prm:9: Initial conditions/Thickness" "subsection Initial conditions
+  set Thickness = 500 + exp(1000)
+end"
+nonfinite rate_nan "rate_nan.prm:9: Initial conditions/Thickness rate" "subsection Initial conditions
+  set Thickness rate = sqrt(-1-x)
+end"
+nonfinite velocity_inf "velocity_inf.prm:9: Initial conditions/Velocity" "subsection Initial conditions
+  set Velocity = log(0*x); 0; 0
+end"
+nonfinite force_inf "force_inf.prm:12: Film flow/Force" "subsection Simulation
+  set Stages = film flow
+end
+subsection Film flow
+  set Force = 0; 0; 1/(0*y)
+end"
+nonfinite transport_nan "transport_nan.prm:12: Transport/Velocity" "subsection Simulation
+  set Stages = transport
+end
+subsection Transport
+  set Velocity = 0; 0/(0*x); 0
+end"
+nonfinite analytic_inf "analytic_inf.prm:9: Analytic solution/Thickness" "subsection Analytic solution
+  set Thickness = 500 + 1/(0*x)
+end"
+nonfinite constant_inf "constant_inf.prm:9: Initial conditions/Function constants" "subsection Initial conditions
+  set Function constants = h0=inf
+  set Thickness = h0
+end"
+nonfinite override_nan "command line (-s 'Film flow/Force=...'): Film flow/Force" "subsection Simulation
+  set Stages = film flow
+end" -s "Film flow/Force=0; sqrt(-1); 0"
+
 scene "$work/unbalanced.prm" "subsection Physics
   set Density = 1000"
 expect_error "missing 'end'" 1 "unbalanced.prm" "$work/unbalanced.prm"
@@ -112,7 +152,8 @@ expect_error "override of an unknown entry" 1 "Nope" "$work/good.prm" -s "Physic
 expect_error "override with a bad value" 1 "Density" "$work/good.prm" -s "Physics/Density=-3"
 expect_error "malformed override" 1 "Section/Entry=value" "$work/good.prm" -s "Physics"
 expect_error "unknown option" 1 "--frobnicate" --frobnicate
-for f in bad_value unknown range nomesh brokenmesh expr negative unbalanced; do
+for f in bad_value unknown range nomesh brokenmesh expr negative unbalanced thickness_inf rate_nan \
+         velocity_inf force_inf transport_nan analytic_inf constant_inf override_nan; do
   [ -e "$work/out-$f" ] && fail "bad input '$f' left an output folder"
 done
 

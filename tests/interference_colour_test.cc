@@ -57,7 +57,7 @@ namespace
   std::array<double, 2> chromaticity(const std::array<double, 3> &xyz)
   {
     const double sum = xyz[0] + xyz[1] + xyz[2];
-    return {xyz[0] / sum, xyz[1] / sum};
+    return {{xyz[0] / sum, xyz[1] / sum}};
   }
 
   double distance(const std::array<double, 2> &a, const std::array<double, 2> &b)
@@ -79,7 +79,7 @@ namespace
     check("cie_equal_energy_sums_agree", spread < 1e-4, text(spread));
     const double x = wx / (wx + wy + wz), y = wy / (wx + wy + wz);
     check("cie_d65_white_point", std::abs(x - 0.3127) < 2e-4 && std::abs(y - 0.3290) < 2e-4, text(x) + ", " + text(y));
-    const SRGB white = xyz_to_srgb({wx / wy, 1.0, wz / wy});
+    const SRGB white = xyz_to_srgb({{wx / wy, 1.0, wz / wy}});
     check("d65_white_maps_to_srgb_white", min_channel(white) > 0.999, text(white));
   }
 

@@ -78,8 +78,8 @@ namespace
       for (unsigned int i = 0; i < n; ++i)
         {
           const unsigned int v = j * (n + 1) + i;
-          mesh.triangles.push_back({v, v + 1, v + n + 2});
-          mesh.triangles.push_back({v, v + n + 2, v + n + 1});
+          mesh.triangles.push_back({{v, v + 1, v + n + 2}});
+          mesh.triangles.push_back({{v, v + n + 2, v + n + 1}});
         }
     return mesh;
   }
@@ -111,13 +111,13 @@ namespace
     const unsigned int quads = half ? n_lon / 2 : n_lon;
     for (unsigned int i = 0; i < quads; ++i)
       {
-        mesh.triangles.push_back({0, at(1, i), at(1, i + 1)});
+        mesh.triangles.push_back({{0, at(1, i), at(1, i + 1)}});
         for (unsigned int k = 1; k + 1 < n_lat; ++k)
           {
-            mesh.triangles.push_back({at(k, i), at(k + 1, i), at(k + 1, i + 1)});
-            mesh.triangles.push_back({at(k, i), at(k + 1, i + 1), at(k, i + 1)});
+            mesh.triangles.push_back({{at(k, i), at(k + 1, i), at(k + 1, i + 1)}});
+            mesh.triangles.push_back({{at(k, i), at(k + 1, i + 1), at(k, i + 1)}});
           }
-        mesh.triangles.push_back({south, at(n_lat - 1, i + 1), at(n_lat - 1, i)});
+        mesh.triangles.push_back({{south, at(n_lat - 1, i + 1), at(n_lat - 1, i)}});
       }
     return mesh;
   }
@@ -127,7 +127,7 @@ namespace
   LinearRGB linear_pixel(const RgbImage &image, unsigned int x, unsigned int y)
   {
     const unsigned char *p = image.at(x, y);
-    return {decode_srgb(p[0] / 255.0), decode_srgb(p[1] / 255.0), decode_srgb(p[2] / 255.0)};
+    return {{decode_srgb(p[0] / 255.0), decode_srgb(p[1] / 255.0), decode_srgb(p[2] / 255.0)}};
   }
 
   // Largest change of the linear value within half an 8-bit step of the
@@ -155,7 +155,7 @@ namespace
   LinearRGB table_linear(const InterferenceColourTable &table, double d, double cos_theta)
   {
     const SRGB s = table(d, cos_theta);
-    return {decode_srgb(s.r), decode_srgb(s.g), decode_srgb(s.b)};
+    return {{decode_srgb(s.r), decode_srgb(s.g), decode_srgb(s.b)}};
   }
 
   // A 101 x 101 camera on the -y axis looking at the origin: the centre

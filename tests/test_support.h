@@ -4,6 +4,11 @@
 // with the measured value, a results folder for the CSV tables that doc/
 // plots, and case selection from the command line.
 
+// GCC 12 warns (-Wmaybe-uninitialized) inside deal.II's TableHandler, in
+// std::variant's move constructor once inlined (a false positive, seen in
+// some translation units only): silenced for this header alone.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <deal.II/base/convergence_table.h>
 
 #include <cmath>
@@ -128,10 +133,26 @@ namespace lamella::testing
   }
 
   /// Runs the cases named on the command line (all when none is named). A
-  /// case that throws fails with the exception's message.
+  /// case that throws fails with the exception's message. A name that is no
+  /// case is a failure, so a misspelt CTest entry cannot pass by running
+  /// nothing.
   inline int run_cases(int argc, char **argv,
                        const std::vector<std::pair<std::string, std::function<void()>>> &cases)
   {
+    for (int k = 1; k < argc; ++k)
+      {
+        bool known = false;
+        for (const auto &entry : cases)
+          known = known || entry.first == argv[k];
+        if (!known)
+          {
+            std::cout << "FAIL unknown case '" << argv[k] << "' (known:";
+            for (const auto &entry : cases)
+              std::cout << " " << entry.first;
+            std::cout << ")\n";
+            ++failures();
+          }
+      }
     for (const auto &[name, body] : cases)
       {
         bool wanted = argc < 2;
@@ -154,3 +175,4 @@ namespace lamella::testing
     return failures() ? 1 : 0;
   }
 } // namespace lamella::testing
+#pragma GCC diagnostic pop

@@ -203,21 +203,51 @@ namespace
       }
   }
 
+  /// Symplectic Euler (h' += dt c^2 M^-1(-K h), then h += dt h') conserves
+  /// the modified energy h'^T M h' + c^2 h^T K h - dt c^2 h^T K h' exactly:
+  /// with v+ = v - dt M^-1 c^2 K h, both it and its update equal
+  /// c^2 h^T K h + v+^T M v. Any change to the update (explicit Euler, a
+  /// wrong factor, a slowly growing mode) breaks that identity.
+  double modified_energy(const SurfaceFEM &fem, double c2, double dt, const Vector &h,
+                         const Vector &rate)
+  {
+    Vector Kh(h.size());
+    fem.stiffness_matrix().vmult(Kh, h);
+    double kinetic = 0;
+    for (unsigned int i = 0; i < h.size(); ++i)
+      kinetic += fem.lumped_mass()[i] * rate[i] * rate[i];
+    return kinetic + c2 * (h * Kh) - dt * c2 * (rate * Kh);
+  }
+
   void energy_and_mass()
   {
     // Crank-Nicolson conserves the discrete wave energy and the film mass.
     Simulation sim(square, quiet({"Simulation/End time=2.83", "Simulation/Time step=0.01"}));
     const RunSummary s = sim.run();
+    const std::string over = " over " + std::to_string(s.steps) + " steps";
     const double     drift = std::abs(s.final.wave_energy - s.initial.wave_energy) / s.initial.wave_energy;
-    check("crank nicolson: relative wave energy drift over 283 steps", drift < 1e-10, drift, "< 1e-10");
-    check("crank nicolson: relative mass drift over 283 steps", s.final.mass_drift < 1e-12, s.final.mass_drift, "< 1e-12");
+    check("crank nicolson: relative wave energy drift" + over, drift < 1e-10, drift, "< 1e-10");
+    check("crank nicolson: relative mass drift" + over, s.final.mass_drift < 1e-12, s.final.mass_drift, "< 1e-12");
+
+    const double dt = 0.01;
     Simulation explicit_sim(square, quiet({"Thickness waves/Integrator=symplectic euler",
                                            "Thickness waves/Mass matrix=lumped",
-                                           "Simulation/End time=2.83", "Simulation/Time step=0.01"}));
+                                           "Simulation/End time=2.83", "Simulation/Time step=" + number(dt)}));
+    const SurfaceFEM &fem = *explicit_sim.state().fem;
+    const double      c2  = explicit_sim.state().material.wave_speed_squared();
+    const double      i0  = modified_energy(fem, c2, dt, explicit_sim.state().thickness,
+                                            explicit_sim.state().thickness_rate);
     const RunSummary e = explicit_sim.run();
-    check("symplectic euler: relative mass drift over 283 steps", e.final.mass_drift < 1e-12, e.final.mass_drift, "< 1e-12");
+    const std::string e_over = " over " + std::to_string(e.steps) + " steps";
+    check("symplectic euler: relative mass drift" + e_over, e.final.mass_drift < 1e-12, e.final.mass_drift, "< 1e-12");
+    const double i1 = modified_energy(fem, c2, dt, explicit_sim.state().thickness,
+                                      explicit_sim.state().thickness_rate);
+    const double i_drift = std::abs(i1 - i0) / i0;
+    check("symplectic euler: relative drift of its conserved modified energy" + e_over, i_drift < 1e-10,
+          i_drift, "< 1e-10 (round-off)");
+    // The plain energy only oscillates around it, by O(omega dt) = 2 %.
     const double e_drift = std::abs(e.final.wave_energy - e.initial.wave_energy) / e.initial.wave_energy;
-    check("symplectic euler: bounded energy error (no growth)", e_drift < 0.05, e_drift, "< 0.05");
+    check("symplectic euler: relative wave energy error after one period", e_drift < 0.02, e_drift, "< 0.02");
   }
 } // namespace
 

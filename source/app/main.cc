@@ -4,6 +4,7 @@
 #include <lamella/base/errors.h>
 
 #include <cstring>
+#include <memory>
 #include <iomanip>
 #include <iostream>
 
@@ -11,13 +12,18 @@ namespace
 {
   const char *usage =
     "usage: lamella SCENE.prm [-s 'Section/Entry=value' ...]\n"
+    "       lamella --resume DIR [-s 'Simulation/End time=...' ...]\n"
     "       lamella --print-parameters   every parameter, default and documentation\n"
     "       lamella --help\n"
     "\n"
     "Runs a soap-film scene described by a deal.II parameter file. Each -s\n"
     "overrides one entry after the file is read (e.g. -s 'Mesh/Icosphere/\n"
     "Refinement level=5'), for scripted convergence studies.\n"
-    "Exit codes: 0 done, 1 bad input, 2 internal error, 3 numerical breakdown.\n";
+    "--resume continues a run from DIR/checkpoint.lamella (written every\n"
+    "Output/Checkpoint interval steps and on SIGINT/SIGTERM) into DIR, exactly\n"
+    "as if it had not stopped; DIR may also name a checkpoint file.\n"
+    "Exit codes: 0 done, 1 bad input or an output that cannot be written,\n"
+    "2 internal error, 3 numerical breakdown, 130/143 stopped by SIGINT/SIGTERM.\n";
 }
 
 int main(int argc, char **argv)
@@ -27,7 +33,7 @@ int main(int argc, char **argv)
                                                dealii::numbers::invalid_unsigned_int);
   try
     {
-      std::string              scene;
+      std::string              scene, resume;
       std::vector<std::string> overrides;
       for (int k = 1; k < argc; ++k)
         {
@@ -45,7 +51,13 @@ int main(int argc, char **argv)
                                                 dealii::ParameterHandler::KeepDeclarationOrder);
               return 0;
             }
-          if (arg == "-s")
+          if (arg == "--resume")
+            {
+              if (k + 1 >= argc)
+                throw InputError("--resume needs the output directory of the run to continue");
+              resume = argv[++k];
+            }
+          else if (arg == "-s")
             {
               if (k + 1 >= argc)
                 throw InputError("-s needs an argument 'Section/Entry=value'");
@@ -58,17 +70,24 @@ int main(int argc, char **argv)
           else
             throw InputError("more than one scene file given ('" + scene + "', '" + arg + "')");
         }
-      if (scene.empty())
+      if (!resume.empty() && !scene.empty())
+        throw InputError("--resume takes the scene from the checkpoint; drop '" + scene + "'");
+      if (scene.empty() && resume.empty())
         {
           std::cerr << usage;
           return 1;
         }
 
-      Simulation simulation(scene, overrides);
-      std::cout << "lamella: " << scene << ": " << simulation.state().mesh.n_vertices()
-                << " vertices, " << simulation.state().mesh.n_triangles() << " triangles, "
-                << simulation.n_steps() << " steps of " << simulation.time_step() << " s\n";
-      const RunSummary s = simulation.run();
+      const auto simulation = resume.empty() ? std::make_unique<Simulation>(scene, overrides)
+                                             : Simulation::resume(resume, overrides);
+      const FilmState &film = simulation->state();
+      std::cout << "lamella: " << (resume.empty() ? scene : resume) << ": "
+                << film.mesh.n_vertices() << " vertices, " << film.mesh.n_triangles()
+                << " triangles, ";
+      if (film.step > 0)
+        std::cout << "resuming at step " << film.step << " of ";
+      std::cout << simulation->n_steps() << " steps of " << simulation->time_step() << " s\n";
+      const RunSummary s = simulation->run();
       std::cout << "lamella: done, " << s.steps << " steps in " << std::setprecision(3)
                 << s.wall_time << " s; relative mass drift " << s.final.mass_drift
                 << "; thickness " << s.final.min_thickness_nm << ".."
@@ -86,10 +105,20 @@ int main(int argc, char **argv)
       std::cerr << "lamella: error: " << e.what() << std::endl;
       return 1;
     }
+  catch (const OutputError &e)
+    {
+      std::cerr << "lamella: error: " << e.what() << std::endl;
+      return 1;
+    }
   catch (const NumericalBreakdown &e)
     {
       std::cerr << "lamella: stopped: " << e.what() << std::endl;
       return 3;
+    }
+  catch (const RunInterrupted &e)
+    {
+      std::cerr << "lamella: " << e.what() << std::endl;
+      return 128 + e.signal;
     }
   catch (const dealii::ExceptionBase &e)
     {

@@ -1,7 +1,11 @@
 #include <deal.II/base/timer.h>
 
+#include <lamella/app/input_checks.h>
+#include <lamella/app/interruption.h>
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
+#include <lamella/io/atomic_file.h>
+#include <lamella/io/checkpoint.h>
 #include <lamella/io/output.h>
 #include <lamella/io/progress.h>
 #include <lamella/mesh/mesh_source.h>
@@ -11,6 +15,7 @@
 #include <lamella/render/film_renderer.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -136,6 +141,11 @@ namespace lamella
                       "and last only).");
     prm.declare_entry("Progress", "true", Patterns::Bool(),
                       "Show a progress line with ETA when run in a terminal.");
+    prm.declare_entry("Checkpoint interval", "0", Patterns::Integer(0),
+                      "Write Directory/checkpoint.lamella every this many steps, at "
+                      "the last step and when stopped by SIGINT/SIGTERM (0: never). "
+                      "'lamella --resume Directory' continues the run from it, "
+                      "bit-identically.");
     prm.leave_subsection();
 
     LinearSolverSettings::declare_parameters(prm);
@@ -150,7 +160,47 @@ namespace lamella
   {
     declare_parameters(handler);
     prm.parse(parameter_file, overrides);
+    set_up(nullptr);
+  }
 
+  Simulation::Simulation(Checkpoint &&checkpoint, const std::vector<std::string> &overrides)
+    : prm(handler)
+  {
+    declare_parameters(handler);
+    prm.parse_text(checkpoint.scene.file_name, checkpoint.scene.text, overrides);
+    set_up(&checkpoint);
+  }
+
+  Simulation::~Simulation() = default;
+
+  std::unique_ptr<Simulation> Simulation::resume(const std::string &where,
+                                                 const std::vector<std::string> &overrides)
+  {
+    namespace fs = std::filesystem;
+    const bool        folder    = fs::is_directory(where);
+    const std::string file      = folder ? checkpoint_path(where) : where;
+    std::string       directory = folder ? where : fs::path(where).parent_path().string();
+    if (directory.empty())
+      directory = ".";
+    // Only what leaves the computed states alone may change.
+    for (const auto &o : overrides)
+      if (!(o.rfind("Simulation/End time=", 0) == 0 ||
+            (o.rfind("Output/", 0) == 0 && o.rfind("Output/Directory", 0) != 0) ||
+            o.rfind("Images/", 0) == 0))
+        throw InputError("--resume: -s '" + o + "' would change the run; a resumed run "
+                         "may change only Simulation/End time, Output/* (not its "
+                         "Directory) and Images/*");
+    Checkpoint checkpoint = read_checkpoint(file);
+    std::vector<std::string> all = checkpoint.scene.overrides;
+    all.insert(all.end(), overrides.begin(), overrides.end());
+    all.push_back("Output/Directory=" + directory);
+    std::unique_ptr<Simulation> simulation(new Simulation(std::move(checkpoint), all));
+    simulation->resumed_from = file;
+    return simulation;
+  }
+
+  void Simulation::set_up(Checkpoint *checkpoint)
+  {
     {
       Subsection s(prm, "Simulation");
       name     = prm.get("Name");
@@ -178,32 +228,68 @@ namespace lamella
       output_interval      = prm.get_integer("Interval");
       diagnostics_interval = prm.get_integer("Diagnostics interval");
       progress             = prm.get_bool("Progress");
+      checkpoint_interval  = prm.get_integer("Checkpoint interval");
+      if (checkpoint_interval > 0 && output_directory.empty())
+        prm.fail("Checkpoint interval", "a checkpoint needs an Output/Directory to go to");
     }
 
     renderer.parse_parameters(prm);
 
-    film.mesh = create_mesh(prm);
+    if (checkpoint && steps < checkpoint->film.step)
+      {
+        Subsection s(prm, "Simulation");
+        prm.fail("End time", "the checkpoint is at step " + std::to_string(checkpoint->film.step) +
+                               " (t = " + std::to_string(checkpoint->film.time) +
+                               " s), after the end; give a later End time with -s");
+      }
+
+    // A resumed run continues on the mesh as it was, not as the scene makes it.
+    film.mesh = checkpoint ? std::move(checkpoint->film.mesh) : create_mesh(prm);
     film.fem  = std::make_unique<SurfaceFEM>(film.mesh);
-    setup_initial_fields(prm);
+    setup_initial_fields(prm, !checkpoint);
 
     for (const auto &stage_name : stage_names)
       {
-        auto stage = Registry<Stage>::create(stage_name);
-        stage->parse_parameters(prm);
-        try
-          {
-            stage->initialize(film, dt);
-          }
-        catch (const InputError &e)
-          {
-            Subsection s(prm, "Simulation");
-            throw InputError(prm.origin("Time step") + ": " + e.what());
-          }
-        stages.push_back(std::move(stage));
+        stages.push_back(Registry<Stage>::create(stage_name));
+        stages.back()->parse_parameters(prm);
       }
+    if (!checkpoint)
+      require_finite_expressions(prm, film.mesh, film.time);
+    for (auto &stage : stages)
+      try
+        {
+          stage->initialize(film, dt);
+        }
+      catch (const InputError &e)
+        {
+          Subsection s(prm, "Simulation");
+          throw InputError(prm.origin("Time step") + ": " + e.what());
+        }
+    // After initialize(): what a stage did to the fields at the start is
+    // in the checkpointed fields already.
+    if (checkpoint)
+      restore(*checkpoint);
   }
 
-  void Simulation::setup_initial_fields(Parameters &prm)
+  void Simulation::restore(Checkpoint &c)
+  {
+    const SurfaceFEM &fem = *film.fem;
+    if (c.film.thickness.size() != fem.n_dofs() || c.film.thickness_rate.size() != fem.n_dofs() ||
+        c.film.velocity.size() != fem.n_cells() ||
+        (c.film.pressure.size() != 0 && c.film.pressure.size() != fem.n_dofs()))
+      throw InputError(resumed_from + ": corrupted (its fields do not fit its mesh)");
+    film.thickness      = std::move(c.film.thickness);
+    film.thickness_rate = std::move(c.film.thickness_rate);
+    film.velocity       = std::move(c.film.velocity);
+    film.pressure       = std::move(c.film.pressure);
+    film.time           = c.film.time;
+    film.step           = c.film.step;
+    film.report         = c.film.report;
+    initial_max_thickness = c.record.initial_max_thickness;
+    resumed = std::make_unique<RunRecord>(std::move(c.record));
+  }
+
+  void Simulation::setup_initial_fields(Parameters &prm, bool evaluate)
   {
     std::map<std::string, double> constants;
     {
@@ -214,24 +300,33 @@ namespace lamella
 
       Nanometres thickness(parse_expression(prm, "Thickness", constants));
       Nanometres rate(parse_expression(prm, "Thickness rate", constants));
-      film.fem->interpolate(thickness, film.thickness);
-      film.fem->interpolate(rate, film.thickness_rate);
-      for (unsigned int i = 0; i < film.thickness.size(); ++i)
-        if (!(film.thickness[i] > 0) || !std::isfinite(film.thickness_rate[i]))
-          {
-            const auto &x = film.mesh.vertices[i];
-            std::ostringstream where;
-            where << "at (" << x[0] << ", " << x[1] << ", " << x[2] << ") the thickness is "
-                  << 1e9 * film.thickness[i] << " nm and its rate "
-                  << 1e9 * film.thickness_rate[i]
-                  << " nm/s: the thickness must be positive and both finite";
-            prm.fail("Thickness", where.str());
-          }
-      initial_max_thickness = film.thickness.linfty_norm();
-      film.velocity.assign(film.fem->n_cells(), Tangent());
-      if (!is_zero_expression(prm.get("Velocity")))
-        interpolate_tangent_field(*film.fem, *parse_expression(prm, "Velocity", constants, 3),
-                                  film.velocity);
+      const bool moving = !is_zero_expression(prm.get("Velocity"));
+      std::unique_ptr<dealii::FunctionParser<3>> velocity;
+      if (moving)
+        velocity = parse_expression(prm, "Velocity", constants, 3);
+      if (evaluate)
+        {
+          film.fem->interpolate(thickness, film.thickness);
+          film.fem->interpolate(rate, film.thickness_rate);
+          for (unsigned int i = 0; i < film.thickness.size(); ++i)
+            {
+              const double h = film.thickness[i], r = film.thickness_rate[i];
+              if (h > 0 && std::isfinite(h) && std::isfinite(r))
+                continue;
+              const auto        &x = film.mesh.vertices[i];
+              std::ostringstream where;
+              where << "at (" << x[0] << ", " << x[1] << ", " << x[2] << ") ";
+              if (h > 0 && std::isfinite(h))
+                prm.fail("Thickness rate", where.str() + "the rate is " + std::to_string(1e9 * r) +
+                                             " nm/s: it must be finite");
+              where << "the thickness is " << 1e9 * h << " nm: it must be positive and finite";
+              prm.fail("Thickness", where.str());
+            }
+          initial_max_thickness = film.thickness.linfty_norm();
+          film.velocity.assign(film.fem->n_cells(), Tangent());
+          if (moving)
+            interpolate_tangent_field(*film.fem, *velocity, film.velocity);
+        }
     }
     {
       Subsection s(prm, "Analytic solution");
@@ -302,11 +397,11 @@ namespace lamella
     std::ostringstream   timer_log;
     dealii::TimerOutput  timer(timer_log, dealii::TimerOutput::never,
                                dealii::TimerOutput::wall_times);
-    Diagnostics          diagnostics(film);
+    // Drift stays relative to the original start when resuming.
+    Diagnostics          diagnostics = resumed ? Diagnostics(film, resumed->initial_masses)
+                                               : Diagnostics(film);
     FieldWriter          fields(output_directory, name, writes && write_vtu,
                                 writes && write_hdf5);
-    if (writes)
-      diagnostics.open_csv(output_directory + "/diagnostics.csv");
 
     Vector     exact_values;
     const auto output_fields = [&]() {
@@ -321,30 +416,91 @@ namespace lamella
 
     // Images: one PNG per interval into NAME_images/, numbered by step.
     const bool images = writes && renderer.interval() > 0;
-    if (images)
-      fs::create_directories(output_directory + "/" + name + "_images");
     const auto write_image = [&]() {
       dealii::TimerOutput::Scope scope(timer, "images");
       std::ostringstream file;
       file << output_directory << "/" << name << "_images/" << name << "_" << std::setw(6)
            << std::setfill('0') << film.step << ".png";
-      renderer.render(film.mesh, std::vector<double>(film.thickness.begin(), film.thickness.end()),
-                      file.str());
+      // Rendered to a temporary name: a PNG appears whole or not at all.
+      try
+        {
+          renderer.render(film.mesh, std::vector<double>(film.thickness.begin(), film.thickness.end()),
+                          file.str() + ".tmp");
+        }
+      catch (const std::runtime_error &e)
+        {
+          std::remove((file.str() + ".tmp").c_str());
+          throw OutputError(e.what());
+        }
+      rename_into_place(file.str() + ".tmp", file.str());
     };
 
     RunSummary summary;
-    const auto wall_start = std::chrono::steady_clock::now();
-    summary.initial = diagnostics.measure(film, exact_thickness.get());
-    diagnostics.append(summary.initial);
-    if (writes && (write_vtu || write_hdf5))
-      output_fields();
-    if (images)
-      write_image();
+    summary.first_step       = film.step;
+    const double wall_before = resumed ? resumed->wall_time : 0.;
+    const auto   wall_start  = std::chrono::steady_clock::now();
+    const auto   fill_timing = [&]() {
+      const unsigned int session_steps = film.step - summary.first_step;
+      summary.steps     = film.step;
+      summary.wall_time = wall_before + std::chrono::duration<double>(
+                                          std::chrono::steady_clock::now() - wall_start).count();
+      for (const auto &[section, seconds] :
+           timer.get_summary_data(dealii::TimerOutput::total_wall_time))
+        summary.ms_per_step[section] = session_steps ? 1e3 * seconds / session_steps : 0;
+      for (unsigned int k = 0; k < stages.size(); ++k)
+        for (const auto &[part, seconds] : stages[k]->part_timings())
+          summary.ms_per_step[stage_names[k] + ": " + part] =
+            session_steps ? 1e3 * seconds / session_steps : 0;
+    };
+    const auto save_checkpoint = [&]() {
+      dealii::TimerOutput::Scope scope(timer, "checkpoint");
+      RunRecord record;
+      record.initial_masses        = diagnostics.initial_masses();
+      record.initial_max_thickness = initial_max_thickness;
+      record.initial               = summary.initial;
+      record.last                  = summary.final;
+      record.fields                = fields.series();
+      record.diagnostics_bytes     = diagnostics.csv_bytes();
+      fill_timing();
+      record.wall_time = summary.wall_time;
+      write_checkpoint(checkpoint_path(output_directory),
+                       {prm.file_name(), prm.file_text(), prm.override_list()}, film, record);
+    };
 
-    ProgressLine progress_line(steps, progress);
+    ProgressLine progress_line(steps, progress, film.step);
+    Interruption interruption;
     try
       {
-        for (unsigned int n = 1; n <= steps; ++n)
+        if (images)
+          fs::create_directories(output_directory + "/" + name + "_images");
+        if (resumed)
+          {
+            // Continue the files where the checkpoint saw them: rows and
+            // fields a killed run wrote after it are dropped or rewritten.
+            summary.initial = resumed->initial;
+            summary.final   = resumed->last;
+            if (writes && !diagnostics.continue_csv(output_directory + "/diagnostics.csv",
+                                                    resumed->diagnostics_bytes))
+              std::cout << "lamella: " << output_directory
+                        << "/diagnostics.csv was missing or shorter than at the checkpoint; "
+                           "it restarts at step " << film.step << "\n";
+            if (writes && (write_vtu || write_hdf5))
+              fields.continue_series(resumed->fields);
+          }
+        else
+          {
+            if (writes)
+              diagnostics.open_csv(output_directory + "/diagnostics.csv");
+            summary.initial = diagnostics.measure(film, exact_thickness.get());
+            summary.final   = summary.initial;
+            diagnostics.append(summary.initial);
+            if (writes && (write_vtu || write_hdf5))
+              output_fields();
+            if (images)
+              write_image();
+          }
+
+        for (unsigned int n = film.step + 1; n <= steps; ++n)
           {
             film.report = StepReport();
             for (unsigned int k = 0; k < stages.size(); ++k)
@@ -364,53 +520,100 @@ namespace lamella
             film.time = n * dt;
 
             const bool last = (n == steps);
-            if (last || (diagnostics_interval && n % diagnostics_interval == 0))
+            // A stop asked for during this step: its state is the final one.
+            const bool stop = !last && interruption.requested();
+            if (last || stop || (diagnostics_interval && n % diagnostics_interval == 0))
               {
                 dealii::TimerOutput::Scope scope(timer, "diagnostics");
                 summary.final = diagnostics.measure(film, exact_thickness.get());
                 diagnostics.append(summary.final);
               }
-            if (writes && (write_vtu || write_hdf5) &&
-                (last || (output_interval && n % output_interval == 0)))
+            const bool field_output = writes && (write_vtu || write_hdf5) &&
+                                      (last || stop || (output_interval && n % output_interval == 0));
+            if (field_output)
               output_fields();
             if (images && (last || n % renderer.interval() == 0))
               write_image();
+            const bool checkpoint =
+              checkpoint_interval && (last || stop || n % checkpoint_interval == 0);
+            if (checkpoint)
+              save_checkpoint();
+            if (writes && !last && (field_output || checkpoint))
+              {
+                summary.status = "running";
+                fill_timing();
+                write_summary(summary);
+                summary.status = "completed";
+              }
             progress_line.update(n, film.time);
+            if (step_observer)
+              step_observer(film);
+            if (stop)
+              {
+                std::ostringstream msg;
+                msg << "interrupted by " << Interruption::name(interruption.requested())
+                    << " after step " << n << " of " << steps << " (t = " << film.time << " s); ";
+                if (checkpoint_interval)
+                  msg << "checkpoint " << checkpoint_path(output_directory)
+                      << ": continue with 'lamella --resume " << output_directory << "'";
+                else
+                  msg << "no checkpoint written (Output/Checkpoint interval = 0): the run "
+                         "cannot be continued";
+                summary.status    = "interrupted";
+                summary.diagnosis = msg.str();
+                break;
+              }
           }
       }
     catch (const NumericalBreakdown &breakdown)
       {
-        progress_line.finish();
         summary.status    = "numerical breakdown";
         summary.diagnosis = breakdown.what();
       }
+    catch (const OutputError &failure)
+      {
+        summary.status    = "output failed";
+        summary.diagnosis = failure.what();
+      }
     progress_line.finish();
 
-    summary.steps     = film.step;
-    summary.wall_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    for (const auto &[section, seconds] :
-         timer.get_summary_data(dealii::TimerOutput::total_wall_time))
-      summary.ms_per_step[section] = summary.steps ? 1e3 * seconds / summary.steps : 0;
-    for (unsigned int k = 0; k < stages.size(); ++k)
-      for (const auto &[part, seconds] : stages[k]->part_timings())
-        summary.ms_per_step[stage_names[k] + ": " + part] =
-          summary.steps ? 1e3 * seconds / summary.steps : 0;
+    fill_timing();
+    if (summary.status == "completed" || summary.status == "interrupted")
+      summary.state_digest = state_digest(film);
     if (writes)
-      write_summary(summary);
-    if (summary.status != "completed")
+      try
+        {
+          write_summary(summary);
+        }
+      catch (const OutputError &failure)
+        {
+          // A full disk may refuse the summary too; the first failure is
+          // the one to report.
+          if (summary.status != "output failed")
+            {
+              summary.status    = "output failed";
+              summary.diagnosis = failure.what();
+            }
+        }
+    if (summary.status == "numerical breakdown")
       throw NumericalBreakdown(summary.diagnosis);
+    if (summary.status == "interrupted")
+      throw RunInterrupted(summary.diagnosis, interruption.requested());
+    if (summary.status == "output failed")
+      throw OutputError(summary.diagnosis);
     return summary;
   }
 
   void Simulation::write_summary(const RunSummary &s) const
   {
-    std::ofstream out(output_directory + "/summary.json");
+    AtomicFile file(output_directory + "/summary.json");
+    auto      &out = file.stream();
     out << "{\n  \"scene\": " << json_string(name) << ",\n  \"status\": "
         << json_string(s.status) << ",\n  \"diagnosis\": " << json_string(s.diagnosis)
         << ",\n  \"vertices\": " << film.mesh.n_vertices()
         << ",\n  \"triangles\": " << film.mesh.n_triangles()
         << ",\n  \"time_step\": " << json_number(dt) << ",\n  \"steps\": " << s.steps
+        << ",\n  \"resumed_from_step\": " << s.first_step
         << ",\n  \"wall_time_s\": " << json_number(s.wall_time)
         << ",\n  \"ms_per_step\": {";
     bool first = true;
@@ -420,6 +623,8 @@ namespace lamella
         first = false;
       }
     out << "},\n  \"initial\": " << json_row(s.initial) << ",\n  \"final\": "
-        << json_row(s.final) << "\n}\n";
+        << json_row(s.final) << ",\n  \"state_digest\": " << json_string(s.state_digest)
+        << "\n}\n";
+    file.commit();
   }
 } // namespace lamella

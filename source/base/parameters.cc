@@ -4,6 +4,7 @@
 #include <lamella/base/errors.h>
 #include <lamella/base/parameters.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -49,21 +50,36 @@ namespace lamella
   void Parameters::parse(const std::string &file_name,
                          const std::vector<std::string> &overrides)
   {
-    file = file_name;
-    if (!std::ifstream(file).good())
-      throw InputError(file + ": cannot open the parameter file");
+    std::ifstream in(file_name);
+    if (!in.good())
+      throw InputError(file_name + ": cannot open the parameter file");
+    std::ostringstream contents;
+    contents << in.rdbuf();
+    parse_text(file_name, contents.str(), overrides);
+  }
+
+  void Parameters::parse_text(const std::string &file_name, const std::string &file_text,
+                              const std::vector<std::string> &override_list)
+  {
+    file      = file_name;
+    text      = file_text;
+    overrides = override_list;
     try
       {
-        prm.parse_input(file, "", /*skip_undefined=*/false,
-                        /*assert_mandatory_entries_are_found=*/false);
+        std::istringstream in(text);
+        prm.parse_input(in, file, "", /*skip_undefined=*/false);
       }
     catch (const dealii::ExceptionBase &exc)
       {
         // deal.II says "Line <9> of file <a.prm>: ..."; say "a.prm:9: ...".
-        static const std::regex where("^Line <([0-9]+)> of file <([^>]*)>: ");
-        throw InputError(std::regex_replace(one_line(exc), where, "$2:$1: "));
+        static const std::regex where("^Line <([0-9]+)> of file <[^>]*>: ");
+        throw InputError(std::regex_replace(one_line(exc), where, file + ":$1: "));
       }
+    apply_overrides();
+  }
 
+  void Parameters::apply_overrides()
+  {
     for (const auto &text : overrides)
       {
         std::vector<std::string> path;
@@ -116,7 +132,7 @@ namespace lamella
 
     // Walk the file as ParameterHandler does: subsection/end/set; the last
     // assignment wins.
-    std::ifstream            in(file);
+    std::istringstream       in(text);
     std::vector<std::string> open;
     std::string              line;
     unsigned                 number = 0, found = 0;
@@ -140,10 +156,19 @@ namespace lamella
                  : file + " (default value)";
   }
 
+  std::string Parameters::describe(const std::string &entry) const
+  {
+    return origin(entry) + ": " + path_of(entry) + " = '" + prm.get(entry) + "'";
+  }
+
   void Parameters::fail(const std::string &entry, const std::string &problem) const
   {
-    throw InputError(origin(entry) + ": " + path_of(entry) + " = '" +
-                     prm.get(entry) + "': " + problem);
+    throw InputError(describe(entry) + ": " + problem);
+  }
+
+  void Parameters::record_expression(Expression expression)
+  {
+    parsed_expressions.push_back(std::move(expression));
   }
 
   std::string Parameters::get(const std::string &entry) const
@@ -205,6 +230,8 @@ namespace lamella
           {
             p.fail(entry, "the value of '" + name + "' is not a number");
           }
+        if (!std::isfinite(constants[name]))
+          p.fail(entry, "the value of '" + name + "' is not finite");
       }
     return constants;
   }
@@ -251,6 +278,7 @@ namespace lamella
       {
         p.fail(entry, std::string("cannot evaluate the expression: ") + exc.what());
       }
+    p.record_expression({p.describe(entry), p.get(entry), all, n_components});
     return f;
   }
 } // namespace lamella

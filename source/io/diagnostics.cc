@@ -1,10 +1,16 @@
+#include <lamella/base/errors.h>
+#include <lamella/io/atomic_file.h>
 #include <lamella/io/diagnostics.h>
 #include <lamella/physics/film_forces.h>
 #include <lamella/physics/thickness_waves.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <iomanip>
+#include <sstream>
 
 namespace lamella
 {
@@ -14,6 +20,15 @@ namespace lamella
     unsigned int n   = 0;
     vertex_component = vertex_components(initial.mesh, n);
     initial_mass     = component_masses(initial, vertex_component, n);
+  }
+
+  Diagnostics::Diagnostics(const FilmState &state, std::vector<double> initial_masses)
+    : Diagnostics(state)
+  {
+    if (initial_masses.size() != initial_mass.size())
+      throw InputError("the checkpoint has the masses of " + std::to_string(initial_masses.size()) +
+                       " film components, its mesh has " + std::to_string(initial_mass.size()));
+    initial_mass = std::move(initial_masses);
   }
 
   DiagnosticsRow Diagnostics::measure(const FilmState &state, dealii::Function<3> *exact) const
@@ -47,25 +62,62 @@ namespace lamella
     return row;
   }
 
+  namespace
+  {
+    const char *csv_header = "step,time,mass_kg,relative_mass_drift,min_thickness_nm,"
+                             "max_thickness_nm,wave_energy,max_speed,l2_error_nm,"
+                             "solver_iterations,solver_residual,mass_fixup\n";
+  }
+
   void Diagnostics::open_csv(const std::string &file_name)
   {
-    csv.open(file_name);
-    csv << "step,time,mass_kg,relative_mass_drift,min_thickness_nm,max_thickness_nm,"
-           "wave_energy,max_speed,l2_error_nm,solver_iterations,solver_residual,"
-           "mass_fixup\n";
+    csv_name = file_name;
+    errno    = 0;
+    csv.open(file_name, std::ios::binary | std::ios::trunc);
+    csv << csv_header << std::flush;
+    if (!csv)
+      throw OutputError(file_name + ": cannot write: " + system_reason());
+    bytes_written = std::strlen(csv_header);
+  }
+
+  bool Diagnostics::continue_csv(const std::string &file_name, std::uint64_t bytes)
+  {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const auto      size = fs::file_size(file_name, ec);
+    if (ec || size < bytes)
+      {
+        open_csv(file_name);
+        return false;
+      }
+    fs::resize_file(file_name, bytes, ec);
+    if (ec)
+      throw OutputError(file_name + ": cannot cut it back to the checkpoint: " + ec.message());
+    csv_name = file_name;
+    errno    = 0;
+    csv.open(file_name, std::ios::binary | std::ios::app);
+    if (!csv)
+      throw OutputError(file_name + ": cannot write: " + system_reason());
+    bytes_written = bytes;
+    return true;
   }
 
   void Diagnostics::append(const DiagnosticsRow &r)
   {
     if (!csv.is_open())
       return;
-    csv << r.step << ',' << std::setprecision(12) << r.time << ',' << r.mass << ','
+    std::ostringstream row;
+    row << r.step << ',' << std::setprecision(12) << r.time << ',' << r.mass << ','
         << r.mass_drift << ',' << r.min_thickness_nm << ',' << r.max_thickness_nm << ','
         << r.wave_energy << ',' << r.max_speed << ',';
     if (r.l2_error_nm >= 0)
-      csv << r.l2_error_nm;
+      row << r.l2_error_nm;
+    row << ',' << r.solver_iterations << ',' << r.solver_residual << ',' << r.mass_fixup << '\n';
     // Flushed: a killed run keeps every row it made.
-    csv << ',' << r.solver_iterations << ',' << r.solver_residual << ',' << r.mass_fixup
-        << std::endl;
+    errno = 0;
+    csv << row.str() << std::flush;
+    if (!csv)
+      throw OutputError(csv_name + ": cannot write: " + system_reason());
+    bytes_written += row.str().size();
   }
 } // namespace lamella

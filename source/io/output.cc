@@ -1,10 +1,14 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/fe/fe_simplex_p.h>
+#include <deal.II/grid/reference_cell.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <lamella/base/errors.h>
+#include <lamella/io/atomic_file.h>
 #include <lamella/io/output.h>
 
 #include <array>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -89,25 +93,81 @@ namespace lamella
     out.set_flags(flags);
 
     std::ostringstream stem;
-    stem << base << "_" << std::setw(5) << std::setfill('0') << count++;
+    stem << base << "_" << std::setw(5) << std::setfill('0') << written.count;
     if (vtu)
       {
         const std::string name = stem.str() + ".vtu";
-        std::ofstream     file(directory + "/" + name);
-        out.write_vtu(file);
-        vtu_records.emplace_back(state.time, name);
-        std::ofstream pvd(directory + "/" + base + ".pvd");
-        dealii::DataOutBase::write_pvd_record(pvd, vtu_records);
+        AtomicFile        file(directory + "/" + name);
+        try
+          {
+            out.write_vtu(file.stream());
+          }
+        catch (const dealii::ExceptionBase &)
+          {
+            // DataOut checks its stream and throws ExcIO: a full disk.
+            throw OutputError(directory + "/" + name + ": cannot write: " + system_reason());
+          }
+        file.commit();
+        written.vtu_records.emplace_back(state.time, name);
       }
     if (hdf5)
       {
         dealii::DataOutBase::DataOutFilter filter(
           dealii::DataOutBase::DataOutFilterFlags(true, true));
         out.write_filtered_data(filter);
-        const std::string h5 = stem.str() + ".h5";
-        out.write_hdf5_parallel(filter, directory + "/" + h5, MPI_COMM_SELF);
-        xdmf_entries.push_back(out.create_xdmf_entry(filter, h5, state.time, MPI_COMM_SELF));
-        out.write_xdmf_file(xdmf_entries, directory + "/" + base + ".xdmf", MPI_COMM_SELF);
+        const std::string h5   = stem.str() + ".h5";
+        const std::string path = directory + "/" + h5;
+        try
+          {
+            out.write_hdf5_parallel(filter, path + ".tmp", MPI_COMM_SELF);
+          }
+        catch (const dealii::ExceptionBase &)
+          {
+            std::remove((path + ".tmp").c_str());
+            throw OutputError(path + ": cannot write the HDF5 file (full disk or no permission?)");
+          }
+        rename_into_place(path + ".tmp", path);
+        written.xdmf_entries.push_back(out.create_xdmf_entry(filter, h5, state.time, MPI_COMM_SELF));
       }
+    ++written.count;
+    write_indices();
+  }
+
+  void FieldWriter::write_indices() const
+  {
+    if (vtu)
+      {
+        AtomicFile pvd(directory + "/" + base + ".pvd");
+        try
+          {
+            dealii::DataOutBase::write_pvd_record(pvd.stream(), written.vtu_records);
+          }
+        catch (const dealii::ExceptionBase &)
+          {
+            throw OutputError(directory + "/" + base + ".pvd: cannot write: " + system_reason());
+          }
+        pvd.commit();
+      }
+    if (hdf5)
+      {
+        // The XDMF 2 temporal collection that DataOut::write_xdmf_file
+        // makes, through AtomicFile so a failed write is seen.
+        AtomicFile xdmf(directory + "/" + base + ".xdmf");
+        xdmf.stream() << "<?xml version=\"1.0\" ?>\n"
+                      << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+                      << "<Xdmf Version=\"2.0\">\n  <Domain>\n"
+                      << "    <Grid Name=\"CellTime\" GridType=\"Collection\" "
+                         "CollectionType=\"Temporal\">\n";
+        for (const auto &entry : written.xdmf_entries)
+          xdmf.stream() << entry.get_xdmf_content(3, dealii::ReferenceCells::Triangle);
+        xdmf.stream() << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+        xdmf.commit();
+      }
+  }
+
+  void FieldWriter::continue_series(const FieldSeries &series)
+  {
+    written = series;
+    write_indices();
   }
 } // namespace lamella

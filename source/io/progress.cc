@@ -5,8 +5,8 @@
 
 namespace lamella
 {
-  ProgressLine::ProgressLine(unsigned int total_steps, bool enable)
-    : total(total_steps), enabled(enable && ::isatty(STDOUT_FILENO)),
+  ProgressLine::ProgressLine(unsigned int total_steps, bool enable, unsigned int first_step)
+    : total(total_steps), first(first_step), enabled(enable && ::isatty(STDOUT_FILENO)),
       start(Clock::now()), last(start)
   {}
 
@@ -19,7 +19,7 @@ namespace lamella
       return;
     last = now;
     const double elapsed = std::chrono::duration<double>(now - start).count();
-    const double per_step = step ? elapsed / step : 0;
+    const double per_step = step > first ? elapsed / (step - first) : 0;
     const double eta = per_step * (total - step);
     std::printf("\r  step %u/%u (%3.0f%%)  t = %.4g s  %.3g ms/step  ETA %.0f s   ",
                 step, total, total ? 100.0 * step / total : 100.0, time,

@@ -169,7 +169,7 @@ namespace lamella::render
     const double d = thickness_m > 0.0 ? thickness_m : 0.0; // also NaN -> 0
     const double c = cos_theta >= 0.0 ? std::min(cos_theta, 1.0) : 0.0;
     const SRGB   s = reflectance_table()(d, c);
-    return {decode_srgb(s.r), decode_srgb(s.g), decode_srgb(s.b)};
+    return {{decode_srgb(s.r), decode_srgb(s.g), decode_srgb(s.b)}};
   }
 
   std::string camera_problem(const Camera &c)
@@ -441,10 +441,10 @@ namespace lamella::render
     const double offset = empty ? 0.0 : 1e-6 * scene->extent;
 
     const auto trace = [&](const Vector &direction) -> LinearRGB {
-      LinearRGB light{0.0, 0.0, 0.0};
-      LinearRGB through{1.0, 1.0, 1.0};
+      LinearRGB light{{0.0, 0.0, 0.0}};
+      LinearRGB through{{1.0, 1.0, 1.0}};
       if (empty)
-        return {grey, grey, grey};
+        return {{grey, grey, grey}};
 
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);

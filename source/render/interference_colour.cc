@@ -91,9 +91,9 @@ namespace lamella::render
     LinearRGB linear_srgb(const std::array<double, 3> &xyz)
     {
       const auto [x, y, z] = xyz;
-      return {3.2406 * x - 1.5372 * y - 0.4986 * z,
-              -0.9689 * x + 1.8758 * y + 0.0415 * z,
-              0.0557 * x - 0.2040 * y + 1.0570 * z};
+      return {{3.2406 * x - 1.5372 * y - 0.4986 * z,
+               -0.9689 * x + 1.8758 * y + 0.0415 * z,
+               0.0557 * x - 0.2040 * y + 1.0570 * z}};
     }
 
     SRGB clamp_and_encode(const LinearRGB &linear)
@@ -137,7 +137,7 @@ namespace lamella::render
     const auto intervals     = std::size_t(std::ceil(lambda_span / spectral_step(d, optics)));
     const double h           = lambda_span / double(intervals);
 
-    std::array<double, 3> xyz{0.0, 0.0, 0.0};
+    std::array<double, 3> xyz{{0.0, 0.0, 0.0}};
     double white_y = 0.0;
     for (std::size_t i = 0; i <= intervals; ++i)
       {
@@ -211,7 +211,7 @@ namespace lamella::render
       return std::pair{k, position - double(k)};
     };
     const auto mix = [](const LinearRGB &a, const LinearRGB &b, double f) {
-      return LinearRGB{a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2])};
+      return LinearRGB{{a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2])}};
     };
 
     const double c          = n_angles == 1 ? 1.0 : std::clamp(cos_theta, 0.0, 1.0);

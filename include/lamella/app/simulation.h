@@ -9,6 +9,7 @@
 #include <lamella/physics/stage.h>
 #include <lamella/render/film_renderer.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -16,16 +17,26 @@
 
 namespace lamella
 {
-  /// What a finished (or stopped) run reports; also written as summary.json.
+  /// What a finished (or stopped) run reports; also written as summary.json
+  /// (with status "running" at every checkpoint and field output, so a
+  /// killed run leaves one too).
   struct RunSummary
   {
-    std::string                   status = "completed"; ///< or "numerical breakdown"
+    /// "completed", "numerical breakdown", "interrupted", "output failed"
+    std::string                   status = "completed";
     std::string                   diagnosis;
     unsigned int                  steps = 0;
-    double                        wall_time = 0;
-    std::map<std::string, double> ms_per_step; ///< per TimerOutput section
+    unsigned int                  first_step = 0; ///< > 0: resumed from a checkpoint there
+    double                        wall_time = 0;  ///< of all sessions of the run
+    std::map<std::string, double> ms_per_step; ///< per TimerOutput section, this session
+    /// "final" is the last measured valid state: the initial one until the
+    /// first diagnostics row after it.
     DiagnosticsRow                initial, final;
+    std::string                   state_digest; ///< of the final state (checkpoint.h)
   };
+
+  struct Checkpoint;
+  struct RunRecord;
 
   /// A scene: parameters -> mesh, fields and stages -> time loop -> output.
   class Simulation
@@ -38,17 +49,43 @@ namespace lamella
     /// any file is written.
     Simulation(const std::string &parameter_file, const std::vector<std::string> &overrides);
 
+    /// Continues the run whose checkpoint is in output directory @p where
+    /// (or is the file @p where), writing on into that directory. The
+    /// scene, mesh and fields come from the checkpoint; @p overrides may
+    /// change only Simulation/End time and entries of Output (not its
+    /// Directory) and Images. Throws InputError for a missing, corrupted or
+    /// foreign checkpoint.
+    static std::unique_ptr<Simulation> resume(const std::string &where,
+                                              const std::vector<std::string> &overrides);
+    ~Simulation();
+
     /// Runs to the end time. A numerical blow-up ends the run with status
     /// "numerical breakdown" (summary.json says where) and NumericalBreakdown
-    /// is thrown after the summary is written.
+    /// is thrown after the summary is written; SIGINT/SIGTERM end it after
+    /// the current step with a checkpoint (if configured) and RunInterrupted;
+    /// a file that cannot be written ends it with OutputError.
     RunSummary run();
+
+    /// Called after every completed step (outputs and checkpoint done), for
+    /// programs that sample a run as it goes (benchmarks/long_run.cc).
+    void observe_steps(std::function<void(const FilmState &)> observer)
+    {
+      step_observer = std::move(observer);
+    }
 
     const FilmState &state() const { return film; }
     double           time_step() const { return dt; }
     unsigned int     n_steps() const { return steps; }
 
   private:
-    void setup_initial_fields(Parameters &prm);
+    Simulation(Checkpoint &&checkpoint, const std::vector<std::string> &overrides);
+    /// Everything after parsing; from @p checkpoint (mesh, fields, record)
+    /// when resuming, else from the scene.
+    void set_up(Checkpoint *checkpoint);
+    void restore(Checkpoint &checkpoint);
+    /// Parses the initial and analytic fields; evaluates the initial ones
+    /// on the mesh when @p evaluate (not when resuming).
+    void setup_initial_fields(Parameters &prm, bool evaluate);
     void check_finite(const std::string &stage) const;
     /// "step N (t = a -> b s), stage 'S': " for a message about this step.
     std::string where(const std::string &stage) const;
@@ -71,5 +108,11 @@ namespace lamella
     std::string  output_directory;
     bool         write_vtu = true, write_hdf5 = false, progress = true;
     unsigned int output_interval = 0, diagnostics_interval = 1;
+    unsigned int checkpoint_interval = 0;
+
+    std::function<void(const FilmState &)> step_observer;
+
+    std::string                resumed_from; ///< the checkpoint file, when resuming
+    std::unique_ptr<RunRecord> resumed;      ///< its record of the run so far
   };
 } // namespace lamella

@@ -23,6 +23,25 @@ namespace lamella
     using std::runtime_error::runtime_error;
   };
 
+  /// A file of the run's output could not be written (full disk, no
+  /// permission, a folder removed): one line naming the file and the
+  /// system's reason; exit code 1. What was complete before stays intact.
+  class OutputError : public std::runtime_error
+  {
+  public:
+    using std::runtime_error::runtime_error;
+  };
+
+  /// SIGINT or SIGTERM stopped the run after a step; exit code 128 + signal.
+  class RunInterrupted : public std::runtime_error
+  {
+  public:
+    RunInterrupted(const std::string &what, int signal_number)
+      : std::runtime_error(what), signal(signal_number)
+    {}
+    int signal;
+  };
+
   /// deal.II exceptions print several indented lines; users get one.
   std::string one_line(const dealii::ExceptionBase &exc);
 

@@ -23,6 +23,11 @@ namespace lamella
     /// overrides of the form "Section/Sub/Entry=value".
     void parse(const std::string &file, const std::vector<std::string> &overrides);
 
+    /// The same from the text of a parameter file that was called
+    /// @p file_name (a checkpoint's copy: the file itself may have changed).
+    void parse_text(const std::string &file_name, const std::string &text,
+                    const std::vector<std::string> &overrides);
+
     void enter(const std::string &subsection);
     void leave();
 
@@ -34,8 +39,12 @@ namespace lamella
     double       get_positive(const std::string &entry) const;
     std::vector<std::string> get_list(const std::string &entry) const;
 
-    /// Throws InputError "FILE:LINE: Section/Entry = value: PROBLEM".
+    /// Throws InputError "FILE:LINE: Section/Entry = 'value': PROBLEM".
     [[noreturn]] void fail(const std::string &entry, const std::string &problem) const;
+
+    /// "FILE:LINE: Section/Entry = 'value'", the start of fail()'s message,
+    /// for a problem found later (when a field is first evaluated).
+    std::string describe(const std::string &entry) const;
 
     /// Where the current value of @p entry in the current section was set.
     std::string origin(const std::string &entry) const;
@@ -44,15 +53,33 @@ namespace lamella
     std::string resolve_path(const std::string &path) const;
 
     const std::string &file_name() const { return file; }
+    /// The parameter file as it was read, and the overrides applied after.
+    const std::string              &file_text() const { return text; }
+    const std::vector<std::string> &override_list() const { return overrides; }
     dealii::ParameterHandler &handler() { return prm; }
+
+    /// An expression entry as parse_expression() read it, kept so that the
+    /// field can be checked for finite values once the mesh exists.
+    struct Expression
+    {
+      std::string                   origin; ///< describe(entry)
+      std::string                   text;
+      std::map<std::string, double> constants;
+      unsigned int                  n_components = 1;
+    };
+    void record_expression(Expression expression);
+    const std::vector<Expression> &expressions() const { return parsed_expressions; }
 
   private:
     std::string path_of(const std::string &entry) const;
+    void        apply_overrides();
 
     dealii::ParameterHandler &prm;
-    std::string               file;
+    std::string               file, text;
+    std::vector<std::string>  overrides;
     std::vector<std::string>  section;
     std::set<std::string>     overridden;
+    std::vector<Expression>   parsed_expressions;
   };
 
   /// Enters a subsection for the lifetime of the guard.
@@ -73,7 +100,8 @@ namespace lamella
 
   /// A muParser expression of x, y, z (m) and t (s) from entry @p entry of
   /// the current section (components separated by ';'); errors name the
-  /// entry.
+  /// entry. It is recorded in @p p for the finiteness check of every
+  /// expression (app/input_checks.h).
   std::unique_ptr<dealii::FunctionParser<3>>
   parse_expression(Parameters &p, const std::string &entry,
                    const std::map<std::string, double> &constants,

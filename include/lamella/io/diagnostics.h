@@ -4,6 +4,7 @@
 
 #include <lamella/physics/film_state.h>
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -36,18 +37,32 @@ namespace lamella
   {
   public:
     explicit Diagnostics(const FilmState &initial);
+    /// For a resumed run: drift stays relative to the original start's
+    /// masses @p initial_masses (one per component), not the checkpoint's.
+    Diagnostics(const FilmState &state, std::vector<double> initial_masses);
 
     /// @p exact: analytic thickness [m] at the state's time, or nullptr.
     DiagnosticsRow measure(const FilmState &state, dealii::Function<3> *exact) const;
 
     unsigned int n_components() const { return initial_mass.size(); }
+    const std::vector<double> &initial_masses() const { return initial_mass; }
 
+    /// Starts diagnostics.csv with its header. Rows are flushed as they are
+    /// made: a killed run keeps every row. Failures throw OutputError.
     void open_csv(const std::string &file_name);
+    /// Continues a file a checkpoint saw @p bytes long: cuts the rows a
+    /// killed run wrote after the checkpoint and appends. Returns false (and
+    /// starts a new file) when the file is missing or shorter.
+    bool continue_csv(const std::string &file_name, std::uint64_t bytes);
+    /// Length of the file so far (what a checkpoint records).
+    std::uint64_t csv_bytes() const { return bytes_written; }
     void append(const DiagnosticsRow &row);
 
   private:
     std::vector<unsigned int> vertex_component;
     std::vector<double>       initial_mass;
     std::ofstream             csv;
+    std::string               csv_name;
+    std::uint64_t             bytes_written = 0;
   };
 } // namespace lamella

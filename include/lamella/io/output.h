@@ -23,12 +23,24 @@ namespace lamella
     const Vector *values;
   };
 
+  /// How far a FieldWriter's time series got: the number of outputs and the
+  /// records of its PVD and XDMF indices (kept in checkpoints, so a resumed
+  /// run continues the same series).
+  struct FieldSeries
+  {
+    unsigned int                                count = 0;
+    std::vector<std::pair<double, std::string>> vtu_records;
+    std::vector<dealii::XDMFEntry>              xdmf_entries;
+  };
+
   /// Time series for ParaView: one VTU per output step plus a PVD index
   /// (rewritten each time, so an interrupted run still opens), and
   /// optionally HDF5 + XDMF. Thickness is written in nm, the P0 velocity as
   /// cell data, and the film's interference colour at normal incidence as
   /// an sRGB vector "colour" per vertex (ParaView: colour by it with "Map
-  /// Scalars" off to see the true colours).
+  /// Scalars" off to see the true colours). Every file is written to a
+  /// temporary name and renamed into place (AtomicFile): a run stopped at
+  /// any moment leaves whole files and indices that list only whole files.
   class FieldWriter
   {
   public:
@@ -36,7 +48,14 @@ namespace lamella
                 bool vtu, bool hdf5);
     void write(const FilmState &state, const std::vector<ExtraField> &extra = {});
 
+    const FieldSeries &series() const { return written; }
+    /// Continues @p series (from a checkpoint): rewrites the PVD and XDMF
+    /// indices to list just its records, then numbers on from its count.
+    void continue_series(const FieldSeries &series);
+
   private:
+    void write_indices() const;
+
     void fill_colour(const FilmState &state);
 
     std::string                                     directory, base;
@@ -45,8 +64,6 @@ namespace lamella
     std::unique_ptr<dealii::DoFHandler<2, 3>>        colour_dofs;
     Vector                                          colour;
     bool                                            vtu, hdf5;
-    std::vector<std::pair<double, std::string>>     vtu_records;
-    std::vector<dealii::XDMFEntry>                  xdmf_entries;
-    unsigned int                                    count = 0;
+    FieldSeries                                     written;
   };
 } // namespace lamella

@@ -10,13 +10,15 @@ namespace lamella
   class ProgressLine
   {
   public:
-    ProgressLine(unsigned int total_steps, bool enabled);
+    /// @p first_step: where a resumed run starts (the rate and ETA count
+    /// only the steps of this session).
+    ProgressLine(unsigned int total_steps, bool enabled, unsigned int first_step = 0);
     void update(unsigned int step, double time);
     void finish();
 
   private:
     using Clock = std::chrono::steady_clock;
-    unsigned int      total;
+    unsigned int      total, first;
     bool              enabled;
     Clock::time_point start, last;
     bool              printed = false;
