@@ -443,29 +443,45 @@ namespace
     dealii::DoFTools::make_sparsity_pattern(dofs, dsp, fem.constraints(), false);
     dealii::SparsityPattern sparsity;
     sparsity.copy_from(dsp);
-    dealii::SparseMatrix<double> condensed(sparsity);
+    // (FEValues here; lamella assembles P1 in closed form.)
+    dealii::SparseMatrix<double> condensed(sparsity), condensed_mass(sparsity);
     dealii::FEValues<2, 3>       fv(fem.mapping(), dofs.get_fe(), dealii::QGaussSimplex<2>(2),
-                                    dealii::update_gradients | dealii::update_JxW_values);
-    dealii::FullMatrix<double>                   local(3, 3);
+                                    dealii::update_values | dealii::update_gradients | dealii::update_JxW_values);
+    dealii::FullMatrix<double>                   local(3, 3), local_mass(3, 3);
     std::vector<dealii::types::global_dof_index> indices(3);
     for (const auto &cell : dofs.active_cell_iterators())
       {
         fv.reinit(cell);
-        local = 0;
+        local      = 0;
+        local_mass = 0;
         for (unsigned int q = 0; q < fv.n_quadrature_points; ++q)
           for (unsigned int i = 0; i < 3; ++i)
             for (unsigned int j = 0; j < 3; ++j)
-              local(i, j) += fv.shape_grad(i, q) * fv.shape_grad(j, q) * fv.JxW(q);
+              {
+                local(i, j) += fv.shape_grad(i, q) * fv.shape_grad(j, q) * fv.JxW(q);
+                local_mass(i, j) += fv.shape_value(i, q) * fv.shape_value(j, q) * fv.JxW(q);
+              }
         cell->get_dof_indices(indices);
         fem.constraints().distribute_local_to_global(local, indices, condensed);
+        fem.constraints().distribute_local_to_global(local_mass, indices, condensed_mass);
       }
-    double block = 0;
+    double block = 0, mass_block = 0, mass_scale = 0;
     for (unsigned int i = 0; i < fem.n_dofs(); ++i)
-      for (auto it = condensed.begin(i); it != condensed.end(i); ++it)
-        if (it->column() < fem.n_dofs())
-          block = std::max(block, std::abs(it->value() - fem.stiffness_matrix().el(i, it->column())));
+      {
+        for (auto it = condensed.begin(i); it != condensed.end(i); ++it)
+          if (it->column() < fem.n_dofs())
+            block = std::max(block, std::abs(it->value() - fem.stiffness_matrix().el(i, it->column())));
+        for (auto it = condensed_mass.begin(i); it != condensed_mass.end(i); ++it)
+          if (it->column() < fem.n_dofs())
+            {
+              mass_block = std::max(mass_block, std::abs(it->value() - fem.mass_matrix().el(i, it->column())));
+              mass_scale = std::max(mass_scale, std::abs(it->value()));
+            }
+      }
     check(name + ": K = deal.II's condensation of the sheets (copy = master)", block <= 1e-13 * largest,
           block / largest, "<= 1e-13");
+    check(name + ": M = deal.II's condensation of the sheets", mass_block <= 1e-13 * mass_scale,
+          mass_block / mass_scale, "<= 1e-13");
   }
 
   void foam_operators()

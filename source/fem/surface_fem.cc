@@ -1,5 +1,5 @@
 #include <deal.II/base/quadrature_lib.h>
-#include <deal.II/base/work_stream.h>
+#include <deal.II/base/parallel.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
@@ -10,31 +10,6 @@
 
 namespace lamella
 {
-  namespace
-  {
-    struct Scratch
-    {
-      Scratch(const dealii::Mapping<2, 3> &mapping, const dealii::FiniteElement<2, 3> &fe,
-              const dealii::Quadrature<2> &quadrature)
-        : fe_values(mapping, fe, quadrature,
-                    dealii::update_values | dealii::update_gradients |
-                      dealii::update_JxW_values | dealii::update_normal_vectors)
-      {}
-      Scratch(const Scratch &other)
-        : fe_values(other.fe_values.get_mapping(), other.fe_values.get_fe(),
-                    other.fe_values.get_quadrature(), other.fe_values.get_update_flags())
-      {}
-      dealii::FEValues<2, 3> fe_values;
-    };
-
-    struct Copy
-    {
-      dealii::FullMatrix<double>                   mass = dealii::FullMatrix<double>(3, 3);
-      dealii::FullMatrix<double>                   stiffness = dealii::FullMatrix<double>(3, 3);
-      std::vector<dealii::types::global_dof_index> dof_indices = std::vector<dealii::types::global_dof_index>(3);
-    };
-  } // namespace
-
   SurfaceFEM::SurfaceFEM(const SurfaceMesh &mesh)
     : surface(&mesh), fe(1), map(std::make_unique<dealii::MappingFE<2, 3>>(dealii::FE_SimplexP<2, 3>(1)))
   {
@@ -83,6 +58,27 @@ namespace lamella
         for (const unsigned int j : tri)
           dsp.add(i, j);
     sparsity.copy_from(dsp);
+    mass.reinit(sparsity);
+    stiffness.reinit(sparsity);
+
+    // Each triangle's 3x3 entries as positions in the pattern's values,
+    // and the corners at each vertex (for a race-free row-wise sum).
+    entry.resize(9 * n_cells());
+    corner_begin.assign(n_dofs() + 1, 0);
+    for (unsigned int t = 0; t < n_cells(); ++t)
+      for (unsigned int k = 0; k < 3; ++k)
+        {
+          ++corner_begin[mesh.triangles[t][k] + 1];
+          for (unsigned int j = 0; j < 3; ++j)
+            entry[9 * t + 3 * k + j] = sparsity(mesh.triangles[t][k], mesh.triangles[t][j]);
+        }
+    for (unsigned int i = 0; i < n_dofs(); ++i)
+      corner_begin[i + 1] += corner_begin[i];
+    corner.resize(3 * n_cells());
+    std::vector<unsigned int> fill(corner_begin.begin(), corner_begin.end() - 1);
+    for (unsigned int t = 0; t < n_cells(); ++t)
+      for (unsigned int k = 0; k < 3; ++k)
+        corner[fill[mesh.triangles[t][k]]++] = 3 * t + k;
     assemble();
   }
 
@@ -96,50 +92,67 @@ namespace lamella
 
   void SurfaceFEM::assemble()
   {
-    mass.reinit(sparsity);
-    stiffness.reinit(sparsity);
-    area.assign(n_cells(), 0.);
-    normal.assign(n_cells(), Tangent());
-    grad_phi.assign(n_cells(), {});
+    const unsigned int nt = n_cells();
+    area.resize(nt);
+    normal.resize(nt);
+    grad_phi.resize(nt);
+    mass_values.assign(sparsity.n_nonzero_elements(), 0.);
+    stiffness_values.assign(sparsity.n_nonzero_elements(), 0.);
 
-    const auto worker = [this](const typename dealii::DoFHandler<2, 3>::active_cell_iterator &cell,
-                               Scratch &scratch, Copy &copy) {
-      auto &fv = scratch.fe_values;
-      fv.reinit(cell);
-      const unsigned int t = cell->active_cell_index();
-      copy.mass      = 0;
-      copy.stiffness = 0;
-      double cell_area = 0;
-      for (unsigned int q = 0; q < fv.n_quadrature_points; ++q)
-        {
-          cell_area += fv.JxW(q);
-          for (unsigned int i = 0; i < 3; ++i)
-            for (unsigned int j = 0; j < 3; ++j)
-              {
-                copy.mass(i, j) += fv.shape_value(i, q) * fv.shape_value(j, q) * fv.JxW(q);
-                copy.stiffness(i, j) += fv.shape_grad(i, q) * fv.shape_grad(j, q) * fv.JxW(q);
-              }
-        }
-      // P1 on flat triangles: gradients and normal are constant per cell.
-      area[t]   = cell_area;
-      normal[t] = fv.normal_vector(0);
-      for (unsigned int i = 0; i < 3; ++i)
-        grad_phi[t][i] = fv.shape_grad(i, 0);
-      // Condensed onto the masters: copy = master with weight 1.
-      cell->get_dof_indices(copy.dof_indices);
-      for (auto &d : copy.dof_indices)
-        d = master_of(d);
-    };
-    const auto copier = [this](const Copy &copy) {
-      for (unsigned int i = 0; i < 3; ++i)
-        for (unsigned int j = 0; j < 3; ++j)
+    // P1 on a flat triangle, in closed form (what FEValues computes, at a
+    // tenth of the cost, which matters once the surface moves every step):
+    // grad phi_k = n x (x_{k+2} - x_{k+1}) / 2|T|, K_ij = |T| grad phi_i .
+    // grad phi_j, M_ij = |T| (1 + delta_ij) / 12.
+    dealii::parallel::apply_to_subranges(
+      0u, nt,
+      [this](unsigned int begin, unsigned int end) {
+        const auto &x = surface->vertices;
+        for (unsigned int t = begin; t < end; ++t)
           {
-            mass.add(copy.dof_indices[i], copy.dof_indices[j], copy.mass(i, j));
-            stiffness.add(copy.dof_indices[i], copy.dof_indices[j], copy.stiffness(i, j));
+            const auto   &v = surface->triangles[t];
+            const Tangent n = dealii::cross_product_3d(x[v[1]] - x[v[0]], x[v[2]] - x[v[0]]);
+            const double  twice_area = n.norm();
+            area[t]                  = 0.5 * twice_area;
+            normal[t]                = n / twice_area;
+            for (unsigned int k = 0; k < 3; ++k)
+              grad_phi[t][k] = dealii::cross_product_3d(normal[t], x[v[(k + 2) % 3]] - x[v[(k + 1) % 3]]) / twice_area;
           }
-    };
-    dealii::WorkStream::run(dofs.begin_active(), dofs.end(), worker, copier,
-                            Scratch(*map, fe, dealii::QGaussSimplex<2>(2)), Copy());
+      },
+      1024);
+
+    // Summed row by row (each row only from its own corners: no races),
+    // into the values of the fixed sparsity pattern.
+    dealii::parallel::apply_to_subranges(
+      0u, n_dofs(),
+      [this](unsigned int begin, unsigned int end) {
+        for (unsigned int i = begin; i < end; ++i)
+          for (unsigned int c = corner_begin[i]; c < corner_begin[i + 1]; ++c)
+            {
+              const unsigned int t = corner[c] / 3, k = corner[c] % 3;
+              for (unsigned int j = 0; j < 3; ++j)
+                {
+                  const unsigned int e = entry[9 * t + 3 * k + j];
+                  mass_values[e] += area[t] * (k == j ? 2. : 1.) / 12;
+                  stiffness_values[e] += area[t] * (grad_phi[t][k] * grad_phi[t][j]);
+                }
+            }
+      },
+      1024);
+    dealii::parallel::apply_to_subranges(
+      0u, n_dofs(),
+      [this](unsigned int begin, unsigned int end) {
+        for (unsigned int i = begin; i < end; ++i)
+          {
+            // Matrix iterators walk a row in the pattern's storage order.
+            std::size_t e = sparsity.begin(i)->global_index();
+            for (auto m = mass.begin(i), k = stiffness.begin(i); m != mass.end(i); ++m, ++k, ++e)
+              {
+                m->value() = mass_values[e];
+                k->value() = stiffness_values[e];
+              }
+          }
+      },
+      1024);
 
     lumped.reinit(n_dofs());
     for (unsigned int i = 0; i < n_dofs(); ++i)

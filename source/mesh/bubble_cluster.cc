@@ -28,22 +28,6 @@ namespace lamella
       double           radius;
     };
 
-    /// The bubble a point of air belongs to: the smallest sphere containing
-    /// it (so where spheres overlap, the smaller bubble bulges into the
-    /// larger, as a higher-pressure bubble does), 0 outside all.
-    int region_at(const std::vector<Sphere> &spheres, const dealii::Point<3> &p)
-    {
-      int    region = 0;
-      double best   = std::numeric_limits<double>::infinity();
-      for (unsigned int i = 0; i < spheres.size(); ++i)
-        if (p.distance(spheres[i].center) < spheres[i].radius && spheres[i].radius < best)
-          {
-            best   = spheres[i].radius;
-            region = i + 1;
-          }
-      return region;
-    }
-
     /// N spheres in one compact cluster: each new one overlaps an earlier
     /// one, holds no other's centre, and is the closest to the first bubble
     /// of a few random candidates (a heap of bubbles rather than a chain).

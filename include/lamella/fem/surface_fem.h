@@ -112,7 +112,8 @@ namespace lamella
     std::vector<unsigned int> border_vertices() const;
 
     /// Recomputes M, K, areas, normals and gradients from the current vertex
-    /// positions (same connectivity), on all cores.
+    /// positions (same connectivity), on all cores; the sparsity pattern
+    /// and where each triangle's entries go are kept.
     void assemble();
 
   private:
@@ -131,5 +132,10 @@ namespace lamella
     std::vector<double>                        area;
     std::vector<Tangent>                       normal;
     std::vector<std::array<Tangent, 3>>        grad_phi;
+    /// Assembly: triangle t's entry (k, j) at position entry[9t + 3k + j]
+    /// of the pattern's values; corners (3t + k) of vertex i at
+    /// corner[corner_begin[i] ..].
+    std::vector<unsigned int>                  entry, corner_begin, corner;
+    std::vector<double>                        mass_values, stiffness_values;
   };
 } // namespace lamella
