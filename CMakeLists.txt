@@ -72,6 +72,33 @@ option(LAMELLA_FUZZ "Also build the libFuzzer harnesses; needs clang (tools/run 
 
 add_subdirectory(fuzz)
 
+# The deal.II headers nearly every file of the libraries includes, parsed
+# once per library instead of once per file (doc/reliability.md: build time).
+option(LAMELLA_PRECOMPILED_HEADERS "Precompile the deal.II headers the libraries use most" ON)
+if(LAMELLA_PRECOMPILED_HEADERS)
+  set(LAMELLA_PCH_HEADERS
+    <deal.II/base/function_parser.h> <deal.II/base/parameter_handler.h> <deal.II/base/tensor.h>
+    <deal.II/dofs/dof_handler.h> <deal.II/fe/fe_simplex_p.h> <deal.II/fe/mapping_fe.h>
+    <deal.II/grid/tria.h> <deal.II/lac/sparse_matrix.h> <deal.II/lac/vector.h>
+    <deal.II/lac/sparse_direct.h> <deal.II/lac/trilinos_precondition.h>)
+  foreach(library lamella_core lamella_core_debug)
+    if(TARGET ${library})
+      target_precompile_headers(${library} PRIVATE ${LAMELLA_PCH_HEADERS})
+    endif()
+  endforeach()
+  # ccache caches files built with a precompiled header only when told to.
+  if(CCACHE_PROGRAM)
+    set_property(TARGET lamella_core PROPERTY CXX_COMPILER_LAUNCHER
+      ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+      ${CCACHE_PROGRAM})
+    if(TARGET lamella_core_debug)
+      set_property(TARGET lamella_core_debug PROPERTY CXX_COMPILER_LAUNCHER
+        ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+        ${CCACHE_PROGRAM})
+    endif()
+  endif()
+endif()
+
 # The long-run benchmark (not a test): 10^5 steps, drift, energy, memory.
 add_executable(lamella-long-run benchmarks/long_run.cc)
 target_link_libraries(lamella-long-run lamella_core)
@@ -93,11 +120,17 @@ foreach(target ${LAMELLA_TARGETS})
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(LAMELLA_SANITIZE)
+    # GCC documents false -Wmaybe-uninitialized under the sanitizers.
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                             -fno-sanitize-recover=undefined)
+                                             -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
-  if(LAMELLA_FUZZ AND NOT target MATCHES "^fuzz_[a-z]+$")
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # deal.II's flags are GCC's; clang ignores those it does not know.
+    target_compile_options(${target} PRIVATE -Wno-unknown-warning-option -Wno-ignored-optimization-argument)
+  endif()
+  # The libFuzzer programs (fuzz_HARNESS) have their own flags (fuzz/).
+  if(LAMELLA_FUZZ AND (NOT target MATCHES "^fuzz_" OR target MATCHES "^fuzz_replay_"))
     # The library and programs the harnesses run through are instrumented
     # for coverage and checked by the sanitizers too.
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)

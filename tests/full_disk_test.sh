@@ -81,6 +81,20 @@ if [ "$(id -u)" -eq 0 ] && mount -t tmpfs -o size=1m tmpfs "$work/disk" 2> /dev/
   mounted=$work/disk
   "$lamella" "$scene" -s "Output/Directory=$work/disk" "${settings[@]}" > "$work/tmpfs.out" 2> "$work/tmpfs.err"
   check_full tmpfs "$work/disk" $?
+  # HDF5 goes through MPI-IO, which prints its own line on a failed write:
+  # the free space is checked before each HDF5 file instead.
+  umount "$work/disk"
+  mount -t tmpfs -o size=300k tmpfs "$work/disk"
+  "$lamella" "$scene" -s "Output/Directory=$work/disk" "${settings[@]}" -s "Output/Formats=hdf5" \
+    > "$work/hdf5.out" 2> "$work/hdf5.err"
+  rc=$?
+  if [ $rc -eq 1 ] && [ "$(wc -l < "$work/hdf5.err")" -eq 1 ] && grep -q "\.h5: cannot write: No space left" "$work/hdf5.err"; then
+    pass "tmpfs, HDF5: exit 1, one line: $(cat "$work/hdf5.err")"
+  else
+    fail "tmpfs, HDF5: exit $rc:"
+    cat "$work/hdf5.err"
+  fi
+  ls "$work/disk" | grep -q '\.tmp$' && fail "tmpfs, HDF5: temporary files left" || pass "tmpfs, HDF5: no temporary file left"
 else
   echo "SKIP tmpfs: needs root and mount (the /dev/full case above covers the same paths)"
 fi

@@ -42,7 +42,7 @@ namespace
   /// triangles, still valid), tilted out of the coordinate planes.
   SurfaceMesh jiggled_rectangle(unsigned int n)
   {
-    SurfaceMesh mesh = rectangle({0, 0, 0}, Tangent{{0.1, 0.02, 0}}, Tangent{{0, 0.03, 0.09}}, n, n, {1, 2, 3, 4});
+    SurfaceMesh mesh = rectangle({0, 0, 0}, Tangent{{0.1, 0.02, 0}}, Tangent{{0, 0.03, 0.09}}, n, n, {{1, 2, 3, 4}});
     std::uniform_real_distribution<double> u(-0.3, 0.3);
     const dealii::Tensor<1, 3> a{{0.1 / n, 0.02 / n, 0}}, b{{0, 0.03 / n, 0.09 / n}};
     for (unsigned int j = 1; j < n; ++j)
@@ -247,7 +247,7 @@ namespace
         check("icosphere f=" + std::to_string(f) + " has 10f^2+2 vertices on the sphere, closed",
               ok, mesh.n_vertices(), std::to_string(10 * f * f + 2));
       }
-    SurfaceMesh rect = rectangle({1, 2, 3}, Tangent{{0, 0.1, 0}}, Tangent{{0, 0, 0.2}}, 4, 6, {1, 2, 3, 4});
+    SurfaceMesh rect = rectangle({1, 2, 3}, Tangent{{0, 0.1, 0}}, Tangent{{0, 0, 0.2}}, 4, 6, {{1, 2, 3, 4}});
     validate_and_orient(rect, "rectangle");
     std::map<int, unsigned int> per_id;
     for (const auto &w : rect.wire_edges)
@@ -332,7 +332,7 @@ namespace
   {
     SurfaceMesh mesh;
     const auto  add_face = [&](const dealii::Point<3> &o, const Tangent &u, const Tangent &v) {
-      SurfaceMesh face = rectangle(o, u, v, n, n, {0, 0, 0, 0});
+      SurfaceMesh face = rectangle(o, u, v, n, n, {{0, 0, 0, 0}});
       const unsigned int first = mesh.n_vertices();
       mesh.vertices.insert(mesh.vertices.end(), face.vertices.begin(), face.vertices.end());
       for (auto tri : face.triangles)

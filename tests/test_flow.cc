@@ -164,7 +164,7 @@ namespace
     const double bfecc = run({"Simulation/Time step=0.001", "Simulation/End time=1", "Advection/Method=bfecc"});
     check("coupled + BFECC: relative mass drift over 1000 steps", bfecc < 1e-12, bfecc, "< 1e-12");
     const std::vector<std::string> split = {"Film flow/Scheme=split", "Simulation/Time step=0.0002",
-                                            "Film flow/Gravity=0, 0, 0",
+                                            "Physics/Gravity=0, 0, 0",
                                             "Simulation/End time=0.2",
                                             "Initial conditions/Thickness=500+200*sin(31.4*x)*sin(31.4*z)",
                                             "Initial conditions/Velocity=0.05*sin(31.4*z); 0; 0.05*sin(31.4*x)"};
@@ -276,7 +276,7 @@ namespace
   void evaporation()
   {
     const auto run = [](double rate) {
-      Simulation sim(newton, quiet({"Simulation/Stages=film flow, evaporation", "Film flow/Gravity=0, 0, 0",
+      Simulation sim(newton, quiet({"Simulation/Stages=film flow, evaporation", "Physics/Gravity=0, 0, 0",
                               "Evaporation/Rate=" + number(rate), "Simulation/Time step=0.01",
                               "Simulation/End time=1"}));
       return sim.run().final;
@@ -454,7 +454,7 @@ namespace
     for (const std::string scheme : {"split", "coupled"})
       {
         const double dt = quarter / 400;
-        Simulation sim(newton, draining(32, {"Film flow/Scheme=" + scheme, "Film flow/Gravity=0, 0, 0",
+        Simulation sim(newton, draining(32, {"Film flow/Scheme=" + scheme, "Physics/Gravity=0, 0, 0",
                                              "Film flow/Damping rate=0", "Advection/Method=none",
                                              "Split scheme/Wave integrator=crank nicolson",
                                              "Initial conditions/Thickness=500+5*cos(pi*x/0.1)",

@@ -307,7 +307,7 @@ namespace
     const std::string films = source_dir + "/prm/three_films.prm";
     const auto        run   = [&](double end) {
       auto sim = std::make_unique<Simulation>(
-        films, quiet({"Mesh/Global refinements=2", "Film flow/Gravity=0, 0, 0", "Film flow/Damping rate=5",
+        films, quiet({"Mesh/Global refinements=2", "Physics/Gravity=0, 0, 0", "Film flow/Damping rate=5",
                       "Initial conditions/Thickness=y > 1e-9 ? 300 : 700", "Analytic solution/Thickness=",
                       "Simulation/Time step=0.001", "Simulation/End time=" + number(end)}));
       sim->run();

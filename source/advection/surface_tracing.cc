@@ -3,6 +3,7 @@
 // parallel transport the unfoldings compose to.
 
 #include <deal.II/base/exceptions.h>
+#include <deal.II/base/parallel.h>
 
 #include <lamella/advection/surface_tracer.h>
 #include <lamella/base/errors.h>
@@ -61,45 +62,15 @@ namespace lamella
     const unsigned int nt = m.n_triangles(), nv = m.n_vertices();
     triangles.resize(nt);
     cells.resize(nt);
-    std::vector<double> area(nt);
+    area.resize(nt);
 
     for (unsigned int t = 0; t < nt; ++t)
       {
-        Triangle &T = triangles[t];
-        Cell     &C = cells[t];
-        T.v         = m.triangles[t];
-        for (const unsigned int v : T.v)
+        triangles[t].v = m.triangles[t];
+        for (const unsigned int v : triangles[t].v)
           if (v >= nv)
             throw InputError("SurfaceTracer: triangle " + std::to_string(t) +
                              " has a vertex index out of range");
-        const dealii::Point<3> &p0 = m.vertices[T.v[0]], &p1 = m.vertices[T.v[1]],
-                               &p2 = m.vertices[T.v[2]];
-        const Tangent e1 = p1 - p0, e2 = p2 - p0;
-        const Tangent cross = dealii::cross_product_3d(e1, e2);
-        const double  twice_area = cross.norm();
-        if (!(twice_area > 0 && std::isfinite(twice_area) && e1.norm() > 0))
-          throw InputError("SurfaceTracer: triangle " + std::to_string(t) + " is degenerate");
-        const Tangent n = cross / twice_area;
-        const Tangent a = e1 / e1.norm();
-        const Tangent b = dealii::cross_product_3d(n, a);
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            T.a[d] = a[d];
-            T.b[d] = b[d];
-          }
-        // Vertices in the frame: q0 = 0, q1 on the a axis, q2 above it.
-        const double q[3][2] = {{0, 0}, {e1.norm(), 0}, {e2 * a, e2 * b}};
-        const double twice_area_2d = q[1][0] * q[2][1];
-        for (unsigned int k = 0; k < 3; ++k)
-          {
-            // grad lambda_k = perp(q_{k+2} - q_{k+1}) / 2A, perp(x, y) = (-y, x).
-            const double dx = q[(k + 2) % 3][0] - q[(k + 1) % 3][0];
-            const double dy = q[(k + 2) % 3][1] - q[(k + 1) % 3][1];
-            C.g[k][0]           = -dy / twice_area_2d;
-            C.g[k][1]           = dx / twice_area_2d;
-            C.g_inverse_norm[k] = twice_area_2d / std::sqrt(dx * dx + dy * dy);
-          }
-        area[t] = 0.5 * twice_area;
       }
 
     // Adjacency: the half-edges sorted by their end vertices; an edge with
@@ -152,9 +123,6 @@ namespace lamella
               C.second[me.k]    = local_index(U.v, v2);
               C.opposite[me.k]  = other.k;
 
-              // Unfolding: the edge direction stays, this triangle's
-              // outward edge normal goes to the neighbour's inward one.
-              C.rotation[me.k] = unfolding(me.triangle, me.k, other.triangle, other.k);
             }
         i = j;
       }
@@ -176,82 +144,146 @@ namespace lamella
           const unsigned int v = triangles[t].v[k];
           incident[fill[v]]        = t;
           incident_corner[fill[v]] = k;
-          incident_weight[fill[v]] = area[t];
           ++fill[v];
         }
+    for (unsigned int v = 0; v < nv; ++v)
+      if (incident_offset[v] == incident_offset[v + 1])
+        throw InputError("SurfaceTracer: vertex " + std::to_string(v) + " is in no triangle");
+    update_geometry();
+  }
+
+  void SurfaceTracer::set_frame(unsigned int t)
+  {
+    const SurfaceMesh      &m = *mesh;
+    Triangle               &T = triangles[t];
+    Cell                   &C = cells[t];
+    const dealii::Point<3> &p0 = m.vertices[T.v[0]], &p1 = m.vertices[T.v[1]], &p2 = m.vertices[T.v[2]];
+    const Tangent           e1 = p1 - p0, e2 = p2 - p0;
+    const Tangent           cross      = dealii::cross_product_3d(e1, e2);
+    const double            twice_area = cross.norm();
+    if (!(twice_area > 0 && std::isfinite(twice_area) && e1.norm() > 0))
+      throw NumericalBreakdown("surface tracer: triangle " + std::to_string(t) + " is degenerate");
+    const Tangent n = cross / twice_area;
+    const Tangent a = e1 / e1.norm();
+    const Tangent b = dealii::cross_product_3d(n, a);
+    for (unsigned int d = 0; d < 3; ++d)
+      {
+        T.a[d] = a[d];
+        T.b[d] = b[d];
+      }
+    // Vertices in the frame: q0 = 0, q1 on the a axis, q2 above it.
+    const double q[3][2]       = {{0, 0}, {e1.norm(), 0}, {e2 * a, e2 * b}};
+    const double twice_area_2d = q[1][0] * q[2][1];
+    for (unsigned int k = 0; k < 3; ++k)
+      {
+        // grad lambda_k = perp(q_{k+2} - q_{k+1}) / 2A, perp(x, y) = (-y, x).
+        const double dx     = q[(k + 2) % 3][0] - q[(k + 1) % 3][0];
+        const double dy     = q[(k + 2) % 3][1] - q[(k + 1) % 3][1];
+        C.g[k][0]           = -dy / twice_area_2d;
+        C.g[k][1]           = dx / twice_area_2d;
+        C.g_inverse_norm[k] = twice_area_2d / std::sqrt(dx * dx + dy * dy);
+      }
+    area[t] = 0.5 * twice_area;
+  }
+
+  void SurfaceTracer::update_geometry()
+  {
+    const unsigned int nt = triangles.size(), nv = incident_offset.size() - 1;
+    const SurfaceMesh &m  = *mesh;
+    dealii::parallel::apply_to_subranges(
+      0u, nt, [this](unsigned int begin, unsigned int end) {
+        for (unsigned int t = begin; t < end; ++t)
+          set_frame(t);
+      },
+      1024);
+    dealii::parallel::apply_to_subranges(
+      0u, nt, [this](unsigned int begin, unsigned int end) {
+        for (unsigned int t = begin; t < end; ++t)
+          for (unsigned int k = 0; k < 3; ++k)
+            if (cells[t].neighbour[k] >= 0)
+              // Unfolding: the edge direction stays, this triangle's
+              // outward edge normal goes to the neighbour's inward one.
+              cells[t].rotation[k] = unfolding(t, k, cells[t].neighbour[k], cells[t].opposite[k]);
+      },
+      1024);
+    for (unsigned int i = 0; i < incident.size(); ++i)
+      incident_weight[i] = area[incident[i]];
     // Weights: area weights A_t, corrected to A_t (1 + theta lambda . d_t)
     // with d_t the centroid's offset from the vertex in the vertex's
     // tangent plane and lambda such that sum w_t d_t = 0 (the average is
     // exact for linear fields); theta <= 1 keeps every weight >= 0, so the
     // average stays convex (at wires, where exactness would need negative
     // weights, it is the most nearly exact convex one).
-    std::vector<std::array<double, 2>> d;
-    for (unsigned int v = 0; v < nv; ++v)
-      {
-        const unsigned int begin = incident_offset[v], end = incident_offset[v + 1];
-        if (begin == end)
-          throw InputError("SurfaceTracer: vertex " + std::to_string(v) + " is in no triangle");
-        Tangent normal;
-        for (unsigned int i = begin; i < end; ++i)
+    dealii::parallel::apply_to_subranges(
+      0u, nv,
+      [&](unsigned int first, unsigned int last) {
+        std::vector<std::array<double, 2>> d;
+        for (unsigned int v = first; v < last; ++v)
           {
-            const Triangle &T = triangles[incident[i]];
-            normal += incident_weight[i] * dealii::cross_product_3d(Tangent{{T.a[0], T.a[1], T.a[2]}},
-                                                                    Tangent{{T.b[0], T.b[1], T.b[2]}});
-          }
-        normal /= normal.norm();
-        Tangent e1 = std::abs(normal[0]) < 0.6 ? Tangent{{1, 0, 0}} : Tangent{{0, 1, 0}};
-        e1 -= (e1 * normal) * normal;
-        e1 /= e1.norm();
-        const Tangent e2 = dealii::cross_product_3d(normal, e1);
-
-        d.resize(end - begin);
-        double C[3] = {0, 0, 0}, moment[2] = {0, 0}, area_sum = 0, scale = 0;
-        for (unsigned int i = begin; i < end; ++i)
-          {
-            const auto   &tv = triangles[incident[i]].v;
-            const Tangent c  = (m.vertices[tv[0]] + m.vertices[tv[1]] + m.vertices[tv[2]]) / 3. - m.vertices[v];
-            auto         &di = d[i - begin];
-            di               = {{c * e1, c * e2}};
-            const double  A  = incident_weight[i];
-            C[0] += A * di[0] * di[0];
-            C[1] += A * di[0] * di[1];
-            C[2] += A * di[1] * di[1];
-            moment[0] += A * di[0];
-            moment[1] += A * di[1];
-            area_sum += A;
-            scale += A * (di[0] * di[0] + di[1] * di[1]);
-          }
-        const double det = C[0] * C[2] - C[1] * C[1];
-        double       lambda[2] = {0, 0};
-        if (det > 1e-10 * scale * scale)
-          {
-            lambda[0] = -(C[2] * moment[0] - C[1] * moment[1]) / det;
-            lambda[1] = -(-C[1] * moment[0] + C[0] * moment[1]) / det;
-          }
-        double theta = 1;
-        for (const auto &di : d)
-          {
-            const double ld = lambda[0] * di[0] + lambda[1] * di[1];
-            if (ld < 0)
-              theta = std::min(theta, 1 / -ld);
-          }
-        double sum = 0;
-        for (unsigned int i = begin; i < end; ++i)
-          {
-            const auto &di = d[i - begin];
-            incident_weight[i] *= std::max(0., 1 + theta * (lambda[0] * di[0] + lambda[1] * di[1]));
-            sum += incident_weight[i];
-          }
-        if (!(sum > 1e-12 * area_sum))
-          {
-            // Cannot happen for theta <= 1 unless round-off: area weights.
-            sum = 0;
+            const unsigned int begin = incident_offset[v], end = incident_offset[v + 1];
+            Tangent normal;
             for (unsigned int i = begin; i < end; ++i)
-              sum += (incident_weight[i] = area[incident[i]]);
+              {
+                const Triangle &T = triangles[incident[i]];
+                normal += incident_weight[i] * dealii::cross_product_3d(Tangent{{T.a[0], T.a[1], T.a[2]}},
+                                                                        Tangent{{T.b[0], T.b[1], T.b[2]}});
+              }
+            normal /= normal.norm();
+            Tangent e1 = std::abs(normal[0]) < 0.6 ? Tangent{{1, 0, 0}} : Tangent{{0, 1, 0}};
+            e1 -= (e1 * normal) * normal;
+            e1 /= e1.norm();
+            const Tangent e2 = dealii::cross_product_3d(normal, e1);
+
+            d.resize(end - begin);
+            double C[3] = {0, 0, 0}, moment[2] = {0, 0}, area_sum = 0, scale = 0;
+            for (unsigned int i = begin; i < end; ++i)
+              {
+                const auto   &tv = triangles[incident[i]].v;
+                const Tangent c  = (m.vertices[tv[0]] + m.vertices[tv[1]] + m.vertices[tv[2]]) / 3. - m.vertices[v];
+                auto         &di = d[i - begin];
+                di               = {{c * e1, c * e2}};
+                const double  A  = incident_weight[i];
+                C[0] += A * di[0] * di[0];
+                C[1] += A * di[0] * di[1];
+                C[2] += A * di[1] * di[1];
+                moment[0] += A * di[0];
+                moment[1] += A * di[1];
+                area_sum += A;
+                scale += A * (di[0] * di[0] + di[1] * di[1]);
+              }
+            const double det = C[0] * C[2] - C[1] * C[1];
+            double       lambda[2] = {0, 0};
+            if (det > 1e-10 * scale * scale)
+              {
+                lambda[0] = -(C[2] * moment[0] - C[1] * moment[1]) / det;
+                lambda[1] = -(-C[1] * moment[0] + C[0] * moment[1]) / det;
+              }
+            double theta = 1;
+            for (const auto &di : d)
+              {
+                const double ld = lambda[0] * di[0] + lambda[1] * di[1];
+                if (ld < 0)
+                  theta = std::min(theta, 1 / -ld);
+              }
+            double sum = 0;
+            for (unsigned int i = begin; i < end; ++i)
+              {
+                const auto &di = d[i - begin];
+                incident_weight[i] *= std::max(0., 1 + theta * (lambda[0] * di[0] + lambda[1] * di[1]));
+                sum += incident_weight[i];
+              }
+            if (!(sum > 1e-12 * area_sum))
+              {
+                // Cannot happen for theta <= 1 unless round-off: area weights.
+                sum = 0;
+                for (unsigned int i = begin; i < end; ++i)
+                  sum += (incident_weight[i] = area[incident[i]]);
+              }
+            for (unsigned int i = begin; i < end; ++i)
+              incident_weight[i] /= sum;
           }
-        for (unsigned int i = begin; i < end; ++i)
-          incident_weight[i] /= sum;
-      }
+      },
+      256);
   }
 
   SurfaceTracer::Transport SurfaceTracer::unfolding(unsigned int t, unsigned int k, unsigned int u,

@@ -2,7 +2,9 @@
 
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
+#include <lamella/io/output.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <iomanip>
@@ -108,6 +110,8 @@ int main(int argc, char **argv)
   catch (const OutputError &e)
     {
       std::cerr << "lamella: error: " << e.what() << std::endl;
+      if (hdf5_broken())
+        std::_Exit(1);
       return 1;
     }
   catch (const NumericalBreakdown &e)

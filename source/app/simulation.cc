@@ -66,7 +66,9 @@ namespace lamella
         << (r.l2_error_nm >= 0 ? json_number(r.l2_error_nm) : "null")
         << ", \"solver_iterations\": " << r.solver_iterations
         << ", \"solver_residual\": " << json_number(r.solver_residual)
-        << ", \"mass_fixup\": " << json_number(r.mass_fixup) << "}";
+        << ", \"mass_fixup\": " << json_number(r.mass_fixup)
+        << ", \"air_volume_drift\": " << json_number(r.volume_drift)
+        << ", \"max_normal_speed\": " << json_number(r.max_normal_speed) << "}";
       return s.str();
     }
 
@@ -101,6 +103,9 @@ namespace lamella
     prm.declare_entry("Flow tension", "0.025", Patterns::Double(0),
                       "sigma_f [N/m]: thickness waves travel at c = sqrt(sigma_f/rho) "
                       "and a draining film decays over c^2/g.");
+    prm.declare_entry("Gravity", "0, 0, -9.81", Patterns::List(Patterns::Double(), 3, 3),
+                      "Gravitational acceleration [m/s^2]: its tangential part drives the "
+                      "film flow, its normal part the normal motion.");
     prm.leave_subsection();
 
     declare_mesh_parameters(prm);
@@ -218,6 +223,9 @@ namespace lamella
       film.material.density         = prm.get_positive("Density");
       film.material.surface_tension = prm.get_double("Surface tension");
       film.material.flow_tension    = prm.get_positive("Flow tension");
+      const auto g                  = prm.get_list("Gravity");
+      for (unsigned int d = 0; d < 3; ++d)
+        film.material.gravity[d] = dealii::Utilities::string_to_double(g[d]);
     }
     {
       Subsection s(prm, "Output");

@@ -82,6 +82,18 @@ namespace lamella
     assemble();
   }
 
+  void SurfaceFEM::move_vertices()
+  {
+    const auto &x = surface->vertices;
+    if (sheets)
+      for (unsigned int v = 0; v < sheets->mesh.n_vertices(); ++v)
+        sheets->mesh.vertices[v] = x[master_of(v)];
+    for (const auto &cell : tria.active_cell_iterators())
+      for (unsigned int k = 0; k < 3; ++k)
+        cell->vertex(k) = x[master_of(cell->vertex_index(k))];
+    assemble();
+  }
+
   void SurfaceFEM::to_sheets(const Vector &field, Vector &sheet_field) const
   {
     sheet_field.reinit(n_sheet_dofs());

@@ -1,6 +1,7 @@
 #include <lamella/base/errors.h>
 #include <lamella/io/atomic_file.h>
 #include <lamella/io/diagnostics.h>
+#include <lamella/mesh/region_labels.h>
 #include <lamella/physics/film_forces.h>
 #include <lamella/physics/thickness_waves.h>
 
@@ -53,6 +54,16 @@ namespace lamella
     row.mass_fixup        = state.report.mass_fixup;
     for (const auto &u : state.velocity)
       row.max_speed = std::max(row.max_speed, u.norm());
+    for (const auto &v : state.normal_velocity)
+      row.max_normal_speed = std::max(row.max_normal_speed, v.norm());
+    if (!state.air_volume_target.empty())
+      {
+        const auto volume = region_volumes(state.mesh);
+        for (unsigned int r = 1; r < volume.size() && r < state.air_volume_target.size(); ++r)
+          if (state.air_volume_target[r] > 0)
+            row.volume_drift = std::max(row.volume_drift, std::abs(volume[r] - state.air_volume_target[r]) /
+                                                            state.air_volume_target[r]);
+      }
     if (exact)
       {
         exact->set_time(state.time);
@@ -66,7 +77,8 @@ namespace lamella
   {
     const char *csv_header = "step,time,mass_kg,relative_mass_drift,min_thickness_nm,"
                              "max_thickness_nm,wave_energy,max_speed,l2_error_nm,"
-                             "solver_iterations,solver_residual,mass_fixup\n";
+                             "solver_iterations,solver_residual,mass_fixup,air_volume_drift,"
+                             "max_normal_speed\n";
   }
 
   void Diagnostics::open_csv(const std::string &file_name)
@@ -112,7 +124,8 @@ namespace lamella
         << r.wave_energy << ',' << r.max_speed << ',';
     if (r.l2_error_nm >= 0)
       row << r.l2_error_nm;
-    row << ',' << r.solver_iterations << ',' << r.solver_residual << ',' << r.mass_fixup << '\n';
+    row << ',' << r.solver_iterations << ',' << r.solver_residual << ',' << r.mass_fixup << ','
+        << r.volume_drift << ',' << r.max_normal_speed << '\n';
     // Flushed: a killed run keeps every row it made.
     errno = 0;
     csv << row.str() << std::flush;

@@ -7,18 +7,51 @@
 #include <lamella/io/atomic_file.h>
 #include <lamella/io/output.h>
 
+#include <hdf5.h>
+
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 
 namespace lamella
 {
+  namespace
+  {
+    /// HDF5 reports through MPI-IO, which prints its own lines and, on a
+    /// full disk, leaves the file open: checked before, not after, where it
+    /// can be (the data's size against the free space, with room for HDF5's
+    /// own structures).
+    void require_room_for(const dealii::DataOutBase::DataOutFilter &filter, const std::string &path)
+    {
+      double bytes = 3. * 8 * filter.n_nodes() + 3. * 4 * filter.n_cells();
+      for (unsigned int k = 0; k < filter.n_data_sets(); ++k)
+        bytes += 8. * filter.get_data_set_dim(k) * filter.n_nodes();
+      const auto free = std::filesystem::space(std::filesystem::path(path).parent_path()).available;
+      if (double(free) < 1.5 * bytes + 65536)
+        throw OutputError(path + ": cannot write: No space left on device (" +
+                          std::to_string(free / 1024) + " kB free for ~" +
+                          std::to_string(std::uint64_t(bytes / 1024)) + " kB)");
+    }
+
+  } // namespace
+
+  bool &hdf5_broken()
+  {
+    static bool broken = false;
+    return broken;
+  }
+
   FieldWriter::FieldWriter(const std::string &directory, const std::string &base_name,
                            bool vtu, bool hdf5)
     : directory(directory), base(base_name), vtu(vtu), hdf5(hdf5)
-  {}
+  {
+    // HDF5 prints its error stack itself; the run reports one line.
+    if (hdf5)
+      H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 
   void FieldWriter::fill_colour(const FilmState &state)
   {
@@ -117,12 +150,14 @@ namespace lamella
         out.write_filtered_data(filter);
         const std::string h5   = stem.str() + ".h5";
         const std::string path = directory + "/" + h5;
+        require_room_for(filter, path);
         try
           {
             out.write_hdf5_parallel(filter, path + ".tmp", MPI_COMM_SELF);
           }
         catch (const dealii::ExceptionBase &)
           {
+            hdf5_broken() = true;
             std::remove((path + ".tmp").c_str());
             throw OutputError(path + ": cannot write the HDF5 file (full disk or no permission?)");
           }

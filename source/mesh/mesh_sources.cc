@@ -1,9 +1,11 @@
 #include <deal.II/base/patterns.h>
 #include <deal.II/base/utilities.h>
+#include <deal.II/lac/vector.h>
 
 #include <lamella/mesh/generators.h>
 #include <lamella/mesh/mesh_source.h>
 #include <lamella/mesh/readers.h>
+#include <lamella/mesh/region_labels.h>
 
 #include <cmath>
 #include <filesystem>
@@ -137,6 +139,9 @@ namespace lamella
                         "curve tags become wire ids.");
       prm.declare_entry("Scale", "1", dealii::Patterns::Double(0),
                         "Factor applied to the coordinates (e.g. 0.001 for a mesh in mm).");
+      prm.declare_entry("Mesh size factor", "1", dealii::Patterns::Double(0),
+                        "For a .geo: gmsh's element sizes times this (Mesh.MeshSizeFactor), e.g. "
+                        "0.5, 0.25 for a convergence study with the wires meshed exactly.");
       prm.declare_entry("Face labels", "", dealii::Patterns::Anything(),
                         "For an .obj foam: a face-label file (the authors' format: the number "
                         "of regions, the number of faces, then one line 'a b' per face in the "
@@ -155,6 +160,7 @@ namespace lamella
       if (!std::filesystem::is_regular_file(file_name))
         prm.fail("File name", "no such file");
       scale = prm.get_positive("Scale");
+      size_factor = prm.get_positive("Mesh size factor");
       labels_name = prm.resolve_path(prm.get("Face labels"));
       if (!labels_name.empty() && !std::filesystem::is_regular_file(labels_name))
         prm.fail("Face labels", "no such file");
@@ -164,7 +170,7 @@ namespace lamella
 
     SurfaceMesh create() const override
     {
-      SurfaceMesh mesh = read_mesh(file_name);
+      SurfaceMesh mesh = read_mesh(file_name, size_factor);
       if (!labels_name.empty())
         mesh.regions = read_face_labels(labels_name, mesh.n_triangles());
       for (auto &v : mesh.vertices)
@@ -175,7 +181,7 @@ namespace lamella
 
   private:
     std::string file_name, labels_name;
-    double      scale = 1;
+    double      scale = 1, size_factor = 1;
   };
 
   LAMELLA_REGISTER(MeshSource, RectangleSource, "rectangle",
@@ -192,6 +198,11 @@ namespace lamella
                       dealii::Patterns::Selection(Registry<MeshSource>::names()),
                       "Where the surface comes from." +
                         Registry<MeshSource>::documentation());
+    prm.declare_entry("Displacement", "0; 0; 0", dealii::Patterns::Anything(),
+                      "Moves every vertex of the mesh as made (and refined) by this vector [m]: "
+                      "three muParser expressions of x, y, z separated by ';' (e.g. a deformed "
+                      "bubble, or a shape perturbation to watch relax). Constants from Initial "
+                      "conditions/Function constants.");
     prm.declare_entry("Global refinements", "0", dealii::Patterns::Integer(0, 12),
                       "Times every triangle is split into four after the mesh is "
                       "made (flat splits: new vertices are not projected).");
@@ -210,6 +221,35 @@ namespace lamella
       {
         refine_uniformly(mesh, times);
         validate_and_orient(mesh, "refined mesh");
+      }
+    // Every closed component is a bubble (its air volume is what normal
+    // motion keeps); a foam comes labelled.
+    label_components(mesh);
+    if (!is_zero_expression(prm.get("Displacement")))
+      {
+        std::map<std::string, double> constants;
+        prm.leave(); // Mesh -> Initial conditions -> Mesh
+        {
+          Subsection c(prm, "Initial conditions");
+          constants = parse_constants(prm, "Function constants");
+        }
+        prm.enter("Mesh");
+        const auto   displacement = parse_expression(prm, "Displacement", constants, 3);
+        dealii::Vector<double> d(3);
+        for (auto &x : mesh.vertices)
+          {
+            displacement->vector_value(x, d);
+            for (unsigned int k = 0; k < 3; ++k)
+              x[k] += d[k];
+          }
+        try
+          {
+            validate_and_orient(mesh, "displaced mesh");
+          }
+        catch (const InputError &e)
+          {
+            prm.fail("Displacement", e.what());
+          }
       }
     return mesh;
   }

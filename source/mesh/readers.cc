@@ -158,7 +158,7 @@ namespace lamella
     }
   } // namespace
 
-  SurfaceMesh read_gmsh(const std::string &file_name)
+  SurfaceMesh read_gmsh(const std::string &file_name, double size_factor)
   {
     require_readable(file_name);
     GmshSession session;
@@ -172,6 +172,7 @@ namespace lamella
       }
     std::vector<int> types;
     gmsh::model::mesh::getElementTypes(types, 2);
+    gmsh::option::setNumber("Mesh.MeshSizeFactor", size_factor);
     if (types.empty())
       if (const std::string error = GmshSession::generate(2); !error.empty())
         throw InputError(file_name + ": gmsh could not mesh it: " + error);
@@ -269,13 +270,13 @@ namespace lamella
     return mesh;
   }
 
-  SurfaceMesh read_mesh(const std::string &file_name)
+  SurfaceMesh read_mesh(const std::string &file_name, double size_factor)
   {
     const std::string ext = extension(file_name);
     if (ext == ".obj")
       return read_obj(file_name);
     if (ext == ".msh" || ext == ".geo")
-      return read_gmsh(file_name);
+      return read_gmsh(file_name, size_factor);
     throw InputError(file_name + ": unknown mesh format '" + ext +
                      "' (expected .obj, .msh or .geo)");
   }

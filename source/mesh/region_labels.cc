@@ -32,6 +32,27 @@ namespace lamella
     return largest + 1;
   }
 
+  void label_components(SurfaceMesh &mesh)
+  {
+    if (mesh.labelled())
+      return;
+    unsigned int              n = 0;
+    const auto                component = triangle_components(mesh, n);
+    std::vector<bool>         closed(n, true);
+    const EdgeIncidence       edges(mesh);
+    for (unsigned int e = 0; e < edges.n_edges(); ++e)
+      if (edges.valence(e) == 1)
+        closed[component[edges.triangle[edges.offset[e]]]] = false;
+    std::vector<int> region(n, 0);
+    int              next = 1;
+    for (unsigned int c = 0; c < n; ++c)
+      if (closed[c])
+        region[c] = next++;
+    mesh.regions.resize(mesh.n_triangles());
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      mesh.regions[t] = {{region[component[t]], 0}};
+  }
+
   std::vector<double> region_volumes(const SurfaceMesh &mesh)
   {
     std::vector<double> volume(n_regions(mesh), 0.);

@@ -22,9 +22,6 @@ namespace lamella
     prm.declare_entry("Scheme", "coupled", Patterns::Selection(Registry<FlowScheme>::names()),
                       "How thickness and flow are coupled (MODEL.md section 3)." +
                         Registry<FlowScheme>::documentation());
-    prm.declare_entry("Gravity", "0, 0, -9.81", Patterns::List(Patterns::Double(), 3, 3),
-                      "Gravitational acceleration [m/s^2]; its tangential part drives "
-                      "the flow.");
     prm.declare_entry("Force", "0; 0; 0", Patterns::Anything(),
                       "Extra body acceleration [m/s^2] as three muParser expressions of "
                       "x, y, z, t separated by ';' (e.g. wind); its tangential part is "
@@ -63,9 +60,6 @@ namespace lamella
     {
       Subsection s(prm, "Film flow");
       scheme_name = prm.get("Scheme");
-      const auto g = prm.get_list("Gravity");
-      for (unsigned int d = 0; d < 3; ++d)
-        gravity[d] = dealii::Utilities::string_to_double(g[d]);
       context.damping         = prm.get_double("Damping rate");
       context.lumped_mass     = prm.get("Mass matrix") == "lumped";
       context.check_stability = prm.get_bool("Check stability limit");
@@ -80,6 +74,7 @@ namespace lamella
 
   void FilmFlow::initialize(FilmState &state, double dt)
   {
+    geometry_seen = state.geometry_version;
     context.fem   = state.fem.get();
     context.wires = std::make_unique<WireCondition>(*state.fem);
     if (advection.method != "none")
@@ -102,6 +97,16 @@ namespace lamella
       seconds[part] += std::chrono::duration<double>(now - start).count();
       start = now;
     };
+    if (state.geometry_version != geometry_seen)
+      {
+        // The surface moved: what depends on its shape, anew.
+        geometry_seen = state.geometry_version;
+        context.wires = std::make_unique<WireCondition>(*state.fem);
+        if (context.advection)
+          context.advection->update_geometry();
+        scheme->refresh(state, dt, context);
+        lap("geometry refresh");
+      }
     if (context.advection)
       {
         context.advection->prepare(state.velocity, dt,
@@ -113,7 +118,7 @@ namespace lamella
         state.velocity.swap(advected);
         lap("advection of u");
       }
-    add_body_forces(*state.fem, gravity, force.get(), state.time, dt, state.velocity);
+    add_body_forces(*state.fem, state.material.gravity, force.get(), state.time, dt, state.velocity);
     if (strong_wires)
       context.wires->apply(state.velocity);
     lap("forces");

@@ -44,9 +44,11 @@ namespace lamella
     {
       const SurfaceFEM &fem = *state.fem;
       rho                   = state.material.density;
-      waves                 = Registry<WaveIntegrator>::create(wave_integrator);
+      const bool first = !waves;
+      if (first)
+        waves = Registry<WaveIntegrator>::create(wave_integrator);
       waves->initialize(fem, state.material.wave_speed_squared(), dt, context.lumped_mass, {},
-                        context.solver);
+                        context.solver, first);
 
       // (dt/rho) K with one pinned dof per component: row and column
       // zeroed, unit diagonal, so it stays symmetric positive definite.

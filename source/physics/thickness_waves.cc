@@ -45,14 +45,15 @@ namespace lamella
     public:
       void initialize(const SurfaceFEM &f, double wave_c2, double step, bool lumped,
                       const std::vector<unsigned int> &fixed_vertices,
-                      const LinearSolverSettings &settings) override
+                      const LinearSolverSettings &settings, bool estimate_limit) override
       {
         fem   = &f;
         c2    = wave_c2;
         dt    = step;
         fixed = fixed_vertices;
         mass_inverse.initialize(f, lumped, settings);
-        limit = explicit_stability_limit(f, c2, lumped);
+        if (estimate_limit)
+          limit = explicit_stability_limit(f, c2, lumped);
         force.reinit(f.n_dofs());
         accel.reinit(f.n_dofs());
       }
@@ -86,7 +87,7 @@ namespace lamella
     public:
       void initialize(const SurfaceFEM &f, double wave_c2, double step, bool lumped,
                       const std::vector<unsigned int> &fixed_vertices,
-                      const LinearSolverSettings &settings) override
+                      const LinearSolverSettings &settings, bool) override
       {
         fem    = &f;
         c2     = wave_c2;
@@ -230,9 +231,8 @@ namespace lamella
 
   void ThicknessWaves::initialize(FilmState &state, double dt)
   {
-    const auto fixed = fixed_wires.empty()
-                         ? std::vector<unsigned int>()
-                         : state.fem->wire_vertices(fixed_wires);
+    geometry_seen = state.geometry_version;
+    fixed         = fixed_wires.empty() ? std::vector<unsigned int>() : state.fem->wire_vertices(fixed_wires);
     integrator = Registry<WaveIntegrator>::create(integrator_name);
     integrator->initialize(*state.fem, state.material.wave_speed_squared(), dt, lumped,
                            fixed, solver);
@@ -244,8 +244,13 @@ namespace lamella
                           "use a smaller step or 'crank nicolson'");
   }
 
-  void ThicknessWaves::advance(FilmState &state, double)
+  void ThicknessWaves::advance(FilmState &state, double dt)
   {
+    if (state.geometry_version != geometry_seen)
+      {
+        geometry_seen = state.geometry_version;
+        integrator->initialize(*state.fem, state.material.wave_speed_squared(), dt, lumped, fixed, solver, false);
+      }
     integrator->step(state.thickness, state.thickness_rate);
     const auto [iterations, residual] = integrator->last_solve();
     state.report.add_solve(iterations, residual);

@@ -46,11 +46,17 @@ namespace lamella
 
     void initialize(FilmState &state, double) override
     {
-      advection = std::make_unique<SemiLagrangianAdvection>(*state.fem, 4096, branch_at_junctions);
+      advection     = std::make_unique<SemiLagrangianAdvection>(*state.fem, 4096, branch_at_junctions);
+      geometry_seen = state.geometry_version;
     }
 
     void advance(FilmState &state, double dt) override
     {
+      if (state.geometry_version != geometry_seen)
+        {
+          geometry_seen = state.geometry_version;
+          advection->update_geometry();
+        }
       // Velocity at mid-step: second order in time for time-dependent fields.
       velocity->set_time(state.time + 0.5 * dt);
       interpolate_tangent_field(*state.fem, *velocity, state.velocity);
@@ -67,6 +73,7 @@ namespace lamella
     bool                                       limiter = true, branch_at_junctions = true;
     std::unique_ptr<SemiLagrangianAdvection>   advection;
     Vector                                     advected;
+    unsigned int                               geometry_seen = 0;
   };
 
   /// The "evaporation" stage: h -= e dt at a constant rate (section 3.6),

@@ -53,6 +53,10 @@ namespace lamella
     explicit SemiLagrangianAdvection(const SurfaceFEM &fem, unsigned int max_crossings = 4096,
                                      bool branch_at_junctions = true);
 
+    /// After the surface moved (same connectivity): the tracer's frames,
+    /// unfoldings and reconstruction weights anew.
+    void update_geometry() { surface.update_geometry(); }
+
     /// Traces the departure points of the P1 dofs (vertices) and of the P0
     /// dofs (centroids) over dt for the P0 @p velocity (one tangent vector
     /// per triangle, m/s), with the midpoint rule on the continuous

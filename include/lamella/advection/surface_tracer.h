@@ -67,6 +67,11 @@ namespace lamella
     /// @p max_crossings edges stops where it is.
     explicit SurfaceTracer(const SurfaceMesh &mesh, unsigned int max_crossings = 4096);
 
+    /// Recomputes frames, barycentric gradients, edge rotations and the
+    /// reconstruction weights after the vertices moved (same connectivity),
+    /// on all cores.
+    void update_geometry();
+
     /// Walks from @p location by the displacement (dx, dy), written in the
     /// frame of location.triangle. On return @p location is the end point
     /// and @p transport has been multiplied from the left by the edge
@@ -166,6 +171,9 @@ namespace lamella
     unsigned int max_crossings() const { return cap; }
 
   private:
+    /// Frame and barycentric gradients of triangle t from the positions.
+    void set_frame(unsigned int t);
+
     // The work of walk() and walk_from_vertex(); the result is written field
     // by field (returning the small struct by value costs a store-forwarding
     // stall per call).
@@ -205,5 +213,6 @@ namespace lamella
     std::vector<unsigned int>  incident;
     std::vector<unsigned char> incident_corner;
     std::vector<double>        incident_weight;
+    std::vector<double>        area;
   };
 } // namespace lamella

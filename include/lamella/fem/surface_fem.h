@@ -116,6 +116,10 @@ namespace lamella
     /// and where each triangle's entries go are kept.
     void assemble();
 
+    /// After the model mesh's vertices moved: moves the triangulation's
+    /// (and the sheets') vertices in place to match, then assemble().
+    void move_vertices();
+
   private:
     const SurfaceMesh                         *surface;
     std::unique_ptr<SheetSplit>                sheets;

@@ -28,6 +28,11 @@ namespace lamella
     unsigned int solver_iterations = 0;
     double       solver_residual   = 0;
     double       mass_fixup        = 0;
+    /// Moving surfaces: max over bubbles |V - V_target| / V_target of the
+    /// air volume (0 without bubbles or motion), and the largest normal
+    /// (Lagrangian) vertex speed [m/s].
+    double       volume_drift      = 0;
+    double       max_normal_speed  = 0;
   };
 
   /// Film mass per connected component (the quantity the physics must

@@ -16,6 +16,11 @@
 
 namespace lamella
 {
+  /// True once an HDF5 write failed (a full disk): HDF5 then keeps a file
+  /// it cannot close, and MPI_Finalize crashes closing it, so the program
+  /// must end without finalising MPI (main does, after its one line).
+  bool &hdf5_broken();
+
   /// A named P1 field to write beside the state's own fields.
   struct ExtraField
   {

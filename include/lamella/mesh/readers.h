@@ -22,8 +22,10 @@ namespace lamella
   /// 'regions A B' label their triangles (A behind, B in front of the
   /// surface's normal), for foams with Plateau borders. Quadrangles are
   /// split into two triangles.
-  SurfaceMesh read_gmsh(const std::string &file_name);
+  /// @p size_factor scales gmsh's element sizes when it meshes a .geo
+  /// (Mesh.MeshSizeFactor), for convergence studies.
+  SurfaceMesh read_gmsh(const std::string &file_name, double size_factor = 1);
 
   /// By extension: .obj, .msh or .geo.
-  SurfaceMesh read_mesh(const std::string &file_name);
+  SurfaceMesh read_mesh(const std::string &file_name, double size_factor = 1);
 } // namespace lamella

@@ -24,6 +24,11 @@ namespace lamella
   /// in front (exact for a closed polyhedral region); entry 0 is unused.
   std::vector<double> region_volumes(const SurfaceMesh &mesh);
 
+  /// Labels an unlabelled (validated, oriented) mesh: each closed component
+  /// encloses its own bubble (behind its outward normals), open components
+  /// are films in air (0 on both sides).
+  void label_components(SurfaceMesh &mesh);
+
   /// The largest region label plus one.
   unsigned int n_regions(const SurfaceMesh &mesh);
 } // namespace lamella

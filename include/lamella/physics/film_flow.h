@@ -37,6 +37,9 @@ namespace lamella
     static void declare_parameters(dealii::ParameterHandler &) {}
     virtual void parse_parameters(Parameters &) {}
     virtual void initialize(FilmState &state, double dt, FlowContext &context) = 0;
+    /// After the surface moved: the geometry-dependent matrices and
+    /// factorisations anew (sparsity kept). Default: initialize().
+    virtual void refresh(FilmState &state, double dt, FlowContext &context) { initialize(state, dt, context); }
     virtual void advance(FilmState &state, double dt, FlowContext &context) = 0;
     virtual double stability_limit() const;
   };
@@ -56,12 +59,12 @@ namespace lamella
 
   private:
     std::map<std::string, double>              seconds;
+    unsigned int                               geometry_seen = 0;
     std::string                                scheme_name;
     std::unique_ptr<FlowScheme>                scheme;
     FlowContext                                context;
     AdvectionSettings                          advection;
     bool                                       strong_wires = false;
-    dealii::Tensor<1, 3>                       gravity;
     std::unique_ptr<dealii::FunctionParser<3>> force;
   };
 } // namespace lamella

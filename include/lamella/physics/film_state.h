@@ -14,6 +14,7 @@ namespace lamella
     double density         = 1000;  ///< rho [kg/m^3]
     double surface_tension = 0.025; ///< sigma [N/m], drives normal motion
     double flow_tension    = 0.025; ///< sigma_f [N/m], drives thickness waves
+    dealii::Tensor<1, 3> gravity;   ///< g [m/s^2]
     /// c^2 = sigma_f / rho: the squared speed of thickness waves (eq. 24).
     double wave_speed_squared() const { return flow_tension / density; }
   };
@@ -47,6 +48,14 @@ namespace lamella
     Vector               thickness_rate; ///< dh/dt [m/s], P1 (wave equation, split scheme)
     std::vector<Tangent> velocity;       ///< tangential velocity u [m/s], P0, in each triangle's plane
     Vector               pressure;       ///< integrated pressure P [Pa m], P1 (split scheme)
+    /// Lagrangian (normal) velocity of each vertex [m/s], in its normal
+    /// space (normal motion); empty while the surface is static.
+    std::vector<Tangent> normal_velocity;
+    /// Target air volume of each region [m^3] (normal motion; empty: none).
+    std::vector<double>  air_volume_target;
+    /// Counts the moves of the vertices: a stage that keeps geometry
+    /// (factorisations, tracer frames) refreshes it when this changes.
+    unsigned int         geometry_version = 0;
     double       time = 0;
     unsigned int step = 0;
     StepReport   report; ///< of the last step; reset by the time loop

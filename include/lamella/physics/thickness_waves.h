@@ -17,10 +17,12 @@ namespace lamella
   public:
     virtual ~WaveIntegrator() = default;
     static void declare_parameters(dealii::ParameterHandler &) {}
-    /// @p fixed: vertices whose thickness is held (rate 0).
+    /// @p fixed: vertices whose thickness is held (rate 0). Also called
+    /// again after the surface moved, then with @p estimate_limit false (an
+    /// explicit method keeps its start-up estimate).
     virtual void initialize(const SurfaceFEM &fem, double c2, double dt, bool lumped,
                             const std::vector<unsigned int> &fixed,
-                            const LinearSolverSettings &solver) = 0;
+                            const LinearSolverSettings &solver, bool estimate_limit = true) = 0;
     virtual void step(Vector &h, Vector &rate) = 0;
     /// Largest stable step, or +inf for an unconditionally stable method.
     virtual double stability_limit() const = 0;
@@ -55,5 +57,7 @@ namespace lamella
     std::set<dealii::types::boundary_id>    fixed_wires;
     LinearSolverSettings                    solver;
     std::unique_ptr<WaveIntegrator>         integrator;
+    std::vector<unsigned int>               fixed;
+    unsigned int                            geometry_seen = 0;
   };
 } // namespace lamella

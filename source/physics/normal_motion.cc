@@ -1,0 +1,323 @@
+#include <deal.II/base/parallel.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+
+#include <lamella/base/errors.h>
+#include <lamella/physics/normal_motion.h>
+
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+namespace lamella
+{
+  void NormalMotion::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Normal motion");
+    prm.declare_entry("Integrator", "semi-implicit", Patterns::Selection("semi-implicit|symplectic euler"),
+                      "'semi-implicit': surface tension implicit in the positions (one SPD solve per "
+                      "step, with Normal motion/Solver), stable at any step. 'symplectic euler': "
+                      "explicit, as the paper (Algorithm 1); stable below dt = 2/sqrt(lambda_max(2 "
+                      "sigma D^-1 K)), D = diag(rho h A), estimated at start-up.");
+    prm.declare_entry("Damping rate", "0", Patterns::Double(0),
+                      "gamma_n [1/s]: linear drag on the normal velocity, implicit.");
+    prm.declare_entry("Solver", "cg", Patterns::Selection("cg|amg|direct"),
+                      "Linear solver of the semi-implicit step (its matrix changes every step): "
+                      "'cg' (Jacobi), 'amg' (Trilinos ML) or 'direct' (UMFPACK, refactored each step). "
+                      "Tolerance and iteration cap from Linear solver.");
+    prm.declare_entry("Check stability limit", "true", Patterns::Bool(),
+                      "For the explicit integrator: refuse to start above the estimated limit.");
+    prm.declare_entry("Bubble volumes", "", Patterns::Anything(),
+                      "Target air volumes [m^3] as 'region: volume' pairs (e.g. '1: 2e-5, 2: 1.5e-5'); "
+                      "bubbles not listed keep their initial volume. Reached linearly over Volume "
+                      "change time (inflate, deflate).");
+    prm.declare_entry("Volume change time", "1", Patterns::Double(0),
+                      "Time [s] over which the listed Bubble volumes are reached.");
+    prm.declare_entry("Tangential relaxation", "0", Patterns::Double(0, 1),
+                      "Fraction of the way each vertex moves per step towards the centroid of its "
+                      "triangles, tangentially (along its border on a Plateau border; junctions and "
+                      "wires stay): keeps triangles shaped under moderate deformation. 0: none.");
+    prm.declare_entry("Minimum quality", "0.05", Patterns::Double(0, 1),
+                      "The run stops when a triangle's shape quality (4 sqrt(3) area / sum of squared "
+                      "edges, 1 equilateral) falls below this (remeshing is not implemented yet).");
+    prm.leave_subsection();
+  }
+
+  void NormalMotion::parse_parameters(Parameters &prm)
+  {
+    solver_settings.parse_parameters(prm);
+    Subsection s(prm, "Normal motion");
+    integrator         = prm.get("Integrator");
+    damping            = prm.get_double("Damping rate");
+    solver_settings.method = prm.get("Solver");
+    check_stability    = prm.get_bool("Check stability limit");
+    volume_change_time = prm.get_double("Volume change time");
+    relaxation         = prm.get_double("Tangential relaxation");
+    minimum_quality    = prm.get_double("Minimum quality");
+    for (const auto &item : dealii::Utilities::split_string_list(prm.get("Bubble volumes"), ','))
+      {
+        const auto colon = item.find(':');
+        try
+          {
+            if (colon == std::string::npos)
+              throw std::invalid_argument("no ':'");
+            const int    region = std::stoi(item.substr(0, colon));
+            const double volume = std::stod(item.substr(colon + 1));
+            if (region <= 0 || !(volume > 0) || !std::isfinite(volume))
+              throw std::invalid_argument("range");
+            requested_volume[region] = volume;
+          }
+        catch (const std::exception &)
+          {
+            prm.fail("Bubble volumes", "expected 'region: volume' pairs with region > 0 and volume > 0 [m^3], got '" +
+                                         item + "'");
+          }
+      }
+  }
+
+  double NormalMotion::explicit_stability_limit(const FilmState &state, unsigned int iterations)
+  {
+    const SurfaceFEM &fem   = *state.fem;
+    const double      sigma = state.material.surface_tension;
+    Vector            x(fem.n_dofs()), Kx(fem.n_dofs());
+    std::mt19937      random(11);
+    std::uniform_real_distribution<double> uniform(-1, 1);
+    for (auto &v : x)
+      v = uniform(random);
+    const auto weight = [&](unsigned int i) {
+      return 2 * sigma / (state.material.density * state.thickness[i] * fem.lumped_mass()[i]);
+    };
+    double lambda = 0;
+    for (unsigned int k = 0; k < iterations; ++k)
+      {
+        fem.stiffness_matrix().vmult(Kx, x);
+        double xKx = x * Kx, xDx = 0;
+        for (unsigned int i = 0; i < x.size(); ++i)
+          {
+            xDx += x[i] * x[i] / weight(i);
+            x[i] = weight(i) * Kx[i];
+          }
+        lambda = xKx / xDx;
+        x /= x.l2_norm();
+      }
+    return 2 / std::sqrt(lambda);
+  }
+
+  void NormalMotion::initialize(FilmState &state, double dt)
+  {
+    spaces = std::make_unique<NormalSpaces>(state);
+    air    = std::make_unique<AirVolumes>(state);
+    initial_volume = air->volumes(state.mesh);
+    for (const auto &[region, volume] : requested_volume)
+      if (region >= int(initial_volume.size()) || !(initial_volume[region] > 0))
+        throw InputError("Normal motion/Bubble volumes: region " + std::to_string(region) +
+                         " is no bubble of this mesh");
+    state.air_volume_target = target_volumes(state.time);
+    if (state.normal_velocity.size() != state.mesh.n_vertices())
+      state.normal_velocity.assign(state.mesh.n_vertices(), Tangent());
+
+    if (integrator == "symplectic euler")
+      {
+        limit = explicit_stability_limit(state);
+        if (check_stability)
+          require_stable_step(dt, limit, "the explicit normal motion (membrane waves)",
+                              "use a smaller step or the 'semi-implicit' integrator");
+        return;
+      }
+    // The semi-implicit system's pattern: the scalar stiffness's, with each
+    // vertex's unknowns (its normal-space coordinates) coupled to all of its
+    // neighbours'.
+    const auto &K = state.fem->stiffness_matrix();
+    vertex_of.resize(spaces->n_unknowns());
+    dealii::DynamicSparsityPattern dsp(spaces->n_unknowns());
+    for (unsigned int i = 0; i < state.mesh.n_vertices(); ++i)
+      for (unsigned int a = 0; a < spaces->dimension[i]; ++a)
+        {
+          vertex_of[spaces->offset[i] + a] = i;
+          for (auto it = K.begin(i); it != K.end(i); ++it)
+            for (unsigned int b = 0; b < spaces->dimension[it->column()]; ++b)
+              dsp.add(spaces->offset[i] + a, spaces->offset[it->column()] + b);
+        }
+    pattern.copy_from(dsp);
+    system.reinit(pattern);
+  }
+
+  std::vector<double> NormalMotion::target_volumes(double time) const
+  {
+    std::vector<double> target = initial_volume;
+    const double        s      = volume_change_time > 0 ? std::min(1., time / volume_change_time) : 1.;
+    for (const auto &[region, volume] : requested_volume)
+      target[region] = initial_volume[region] + s * (volume - initial_volume[region]);
+    return target;
+  }
+
+  void NormalMotion::forces(const FilmState &state, std::vector<double> &inverse_mass, std::vector<Tangent> &force)
+  {
+    const SurfaceFEM  &fem = *state.fem;
+    const unsigned int n   = state.mesh.n_vertices();
+    const double       rho = state.material.density, sigma = state.material.surface_tension;
+    inverse_mass.resize(n);
+    force.assign(n, Tangent());
+    // Surface tension of both interfaces: -2 sigma K x, per coordinate.
+    Vector coordinate(n), Kx(n);
+    for (unsigned int d = 0; d < 3; ++d)
+      {
+        for (unsigned int i = 0; i < n; ++i)
+          coordinate[i] = state.mesh.vertices[i][d];
+        fem.stiffness_matrix().vmult(Kx, coordinate);
+        for (unsigned int i = 0; i < n; ++i)
+          force[i][d] = -2 * sigma * Kx[i];
+      }
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        const double m  = rho * state.thickness[i] * fem.lumped_mass()[i];
+        inverse_mass[i] = 1 / m;
+        force[i] += m * state.material.gravity;
+      }
+    // The bubbles' pressures that balance these forces against volume
+    // change (a bubble at rest: its Laplace pressure); the volume
+    // correction after the step adds what the step's motion needs.
+    if (!air->bubbles().empty())
+      {
+        const auto pressure = air->balancing_pressures(state.mesh, force, *spaces, inverse_mass);
+        std::vector<std::vector<std::pair<unsigned int, Tangent>>> g;
+        air->gradients(state.mesh, g);
+        for (unsigned int i = 0; i < n; ++i)
+          for (const auto &[b, gb] : g[i])
+            force[i] += pressure[air->bubbles()[b]] * gb;
+      }
+  }
+
+  void NormalMotion::step_explicit(FilmState &state, double dt, const std::vector<double> &inverse_mass,
+                                   const std::vector<Tangent> &force)
+  {
+    const double drag = 1 / (1 + damping * dt);
+    for (unsigned int i = 0; i < state.mesh.n_vertices(); ++i)
+      state.normal_velocity[i] =
+        drag * spaces->project(i, state.normal_velocity[i] + dt * inverse_mass[i] * force[i]);
+  }
+
+  void NormalMotion::step_semi_implicit(FilmState &state, double dt, const std::vector<double> &inverse_mass,
+                                        const std::vector<Tangent> &force)
+  {
+    // (M (1 + gamma dt) + 2 sigma dt^2 B^T K B) w+ = M w + dt B^T f, the
+    // surface tension at x + dt v+ (f holds it at x); v+ = B w+.
+    const auto        &K     = state.fem->stiffness_matrix();
+    const NormalSpaces &S    = *spaces;
+    const double       sigma = state.material.surface_tension;
+    const double       scale = 2 * sigma * dt * dt;
+    dealii::parallel::apply_to_subranges(
+      0u, spaces->n_unknowns(),
+      [&](unsigned int begin, unsigned int end) {
+        for (unsigned int r = begin; r < end; ++r)
+          {
+            const unsigned int i = vertex_of[r], a = r - S.offset[i];
+            for (auto it = K.begin(i); it != K.end(i); ++it)
+              {
+                const unsigned int j = it->column();
+                for (unsigned int b = 0; b < S.dimension[j]; ++b)
+                  {
+                    double value = scale * it->value() * (S.basis[i][a] * S.basis[j][b]);
+                    if (j == i && a == b)
+                      value += (1 + damping * dt) / inverse_mass[i];
+                    system.set(r, S.offset[j] + b, value);
+                  }
+              }
+          }
+      },
+      256);
+    Vector rhs(S.n_unknowns()), w(S.n_unknowns());
+    for (unsigned int i = 0; i < state.mesh.n_vertices(); ++i)
+      for (unsigned int a = 0; a < S.dimension[i]; ++a)
+        {
+          const Tangent &e = S.basis[i][a];
+          w[S.offset[i] + a]   = state.normal_velocity[i] * e;
+          rhs[S.offset[i] + a] = w[S.offset[i] + a] / inverse_mass[i] + dt * (force[i] * e);
+        }
+    solver.initialize(system, solver_settings);
+    solver.solve(rhs, w);
+    state.report.add_solve(solver.last_iterations(), solver.last_relative_residual());
+    for (unsigned int i = 0; i < state.mesh.n_vertices(); ++i)
+      {
+        Tangent v;
+        for (unsigned int a = 0; a < S.dimension[i]; ++a)
+          v += w[S.offset[i] + a] * S.basis[i][a];
+        state.normal_velocity[i] = v;
+      }
+  }
+
+  void NormalMotion::advance(FilmState &state, double dt)
+  {
+    using Clock = std::chrono::steady_clock;
+    auto       start = Clock::now();
+    const auto lap   = [&](const std::string &part) {
+      const auto now = Clock::now();
+      seconds[part] += std::chrono::duration<double>(now - start).count();
+      start = now;
+    };
+    if (spaces->dimension.size() != state.mesh.n_vertices())
+      throw NumericalBreakdown("normal motion: the mesh changed its vertices (remeshing is not supported yet)");
+    spaces->update(state);
+    std::vector<double>  inverse_mass;
+    std::vector<Tangent> force;
+    forces(state, inverse_mass, force);
+    lap("forces");
+    if (integrator == "symplectic euler")
+      step_explicit(state, dt, inverse_mass, force);
+    else
+      step_semi_implicit(state, dt, inverse_mass, force);
+    lap("velocity step");
+
+    // Positions: the step, tangential relaxation, then the air volumes.
+    std::vector<dealii::Point<3>> x(state.mesh.vertices);
+    std::vector<Tangent>          relax;
+    if (relaxation > 0)
+      relax = tangential_relaxation(state, *spaces, relaxation);
+    for (unsigned int i = 0; i < x.size(); ++i)
+      x[i] += dt * state.normal_velocity[i] + (relax.empty() ? Tangent() : relax[i]);
+    state.air_volume_target = target_volumes(state.time + dt);
+    if (!air->bubbles().empty())
+      {
+        const std::vector<dealii::Point<3>> unconstrained = x;
+        air->correct(state.mesh, x, *spaces, inverse_mass, state.air_volume_target);
+        for (unsigned int i = 0; i < x.size(); ++i)
+          state.normal_velocity[i] += (x[i] - unconstrained[i]) / dt;
+      }
+    lap("air volume");
+    move_surface(state, x, relax.empty() ? nullptr : &relax);
+    lap("move surface");
+
+    double       worst = 1;
+    unsigned int where = 0;
+    for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
+      if (const double q = triangle_quality(state.mesh, t); q < worst)
+        {
+          worst = q;
+          where = t;
+        }
+    if (worst < minimum_quality)
+      {
+        const auto        &v = state.mesh.triangles[where];
+        const dealii::Point<3> c((state.mesh.vertices[v[0]] + state.mesh.vertices[v[1]] + state.mesh.vertices[v[2]]) / 3.);
+        std::ostringstream msg;
+        msg << "mesh quality: triangle " << where << " at (" << c[0] << ", " << c[1] << ", " << c[2]
+            << ") has shape quality " << worst << ", below Normal motion/Minimum quality = " << minimum_quality
+            << " (the surface deformed more than its mesh can follow; remeshing is not implemented yet: try "
+               "Normal motion/Tangential relaxation or a finer mesh)";
+        throw NumericalBreakdown(msg.str());
+      }
+    lap("quality");
+  }
+
+  std::string NormalMotion::diagnose(const FilmState &, double dt) const
+  {
+    return integrator == "symplectic euler" ? stability_note(dt, limit, "the explicit normal motion") : "";
+  }
+
+  LAMELLA_REGISTER(Stage, NormalMotion, "normal motion",
+                   "the film moves normally under surface tension, air pressure and gravity (eq. 18), "
+                   "bubbles keep their air volume, the thickness follows the stretching; subsection "
+                   "Normal motion.")
+} // namespace lamella
