@@ -36,6 +36,8 @@ endif()
 lamella_test_program(test_waves square_space square_fixed_wires sphere_space temporal_order stability energy_and_mass)
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
+# lamella --study: table, CSV, order, chart, bad input.
+add_test(NAME study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_test.sh $<TARGET_FILE:lamella>)
 
 # The interference-colour module is plain C++ (no deal.II).
 add_executable(test_interference_colour interference_colour_test.cc)
@@ -46,9 +48,10 @@ add_test(NAME interference_colour COMMAND test_interference_colour)
 # Reliability (doc/reliability.md): bit-identical restart, refused damaged
 # checkpoints, interruption by signals, SIGKILL at random instants.
 lamella_test_program(test_restart flow_coupled flow_split flow_bfecc_sphere waves_crank_nicolson
-  waves_symplectic transport mesh_from_checkpoint damaged)
+  waves_symplectic transport motion_bubble motion_catenoid mesh_from_checkpoint damaged)
 add_test(NAME interruption COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interruption_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 add_test(NAME kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
+add_test(NAME readme_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 # A misspelt case name must fail, not pass with nothing run.
 add_test(NAME runner_rejects_unknown_case
@@ -65,4 +68,5 @@ lamella_test_program(test_advection translation trajectory rotation_scalar rotat
 
 lamella_test_program(test_foam junction_constant junction_split junction_blob foam_mass three_films_equilibrium
   fill_from_junction continuity foam_waves foam_solvers)
-lamella_test_program(test_motion catenoid)
+lamella_test_program(test_output thickness_rate hdf5_velocity)
+lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map)
