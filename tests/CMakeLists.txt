@@ -37,7 +37,7 @@ lamella_test_program(test_waves square_space square_fixed_wires sphere_space tem
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 # lamella --study: table, CSV, order, chart, bad input.
-add_test(NAME study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_test.sh $<TARGET_FILE:lamella>)
+add_test(NAME study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 
 # The interference-colour module is plain C++ (no deal.II).
 add_executable(test_interference_colour interference_colour_test.cc)

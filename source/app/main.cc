@@ -1,6 +1,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <lamella/app/simulation.h>
+#include <lamella/app/study.h>
 #include <lamella/base/errors.h>
 #include <lamella/io/output.h>
 
@@ -15,6 +16,7 @@ namespace
   const char *usage =
     "usage: lamella SCENE.prm [-s 'Section/Entry=value' ...]\n"
     "       lamella --resume DIR [-s 'Simulation/End time=...' ...]\n"
+    "       lamella --study 'Section/Entry=v1;v2;...' [--study ...] SCENE.prm [-s ...]\n"
     "       lamella --print-parameters   every parameter, default and documentation\n"
     "       lamella --help\n"
     "\n"
@@ -24,6 +26,11 @@ namespace
     "--resume continues a run from DIR/checkpoint.lamella (written every\n"
     "Output/Checkpoint interval steps and on SIGINT/SIGTERM) into DIR, exactly\n"
     "as if it had not stopped; DIR may also name a checkpoint file.\n"
+    "--study runs a convergence study: the scene once per value (several\n"
+    "--study flags vary together), each run into Output/Directory/study/run-K,\n"
+    "then the table of the final RMS error against the scene's analytic\n"
+    "solution with observed orders and wall times, as text, CSV and a gnuplot\n"
+    "chart of error against time (Output/Directory/study/convergence.*).\n"
     "Exit codes: 0 done, 1 bad input or an output that cannot be written,\n"
     "2 internal error, 3 numerical breakdown, 130/143 stopped by SIGINT/SIGTERM.\n";
 }
@@ -37,6 +44,7 @@ int main(int argc, char **argv)
     {
       std::string              scene, resume;
       std::vector<std::string> overrides;
+      std::vector<StudyEntry>  studies;
       for (int k = 1; k < argc; ++k)
         {
           const std::string arg = argv[k];
@@ -65,6 +73,12 @@ int main(int argc, char **argv)
                 throw InputError("-s needs an argument 'Section/Entry=value'");
               overrides.push_back(argv[++k]);
             }
+          else if (arg == "--study")
+            {
+              if (k + 1 >= argc)
+                throw InputError("--study needs an argument 'Section/Entry=v1;v2;...'");
+              studies.push_back(parse_study_flag(argv[++k]));
+            }
           else if (arg.rfind("-", 0) == 0)
             throw InputError("unknown option '" + arg + "' (see --help)");
           else if (scene.empty())
@@ -74,10 +88,17 @@ int main(int argc, char **argv)
         }
       if (!resume.empty() && !scene.empty())
         throw InputError("--resume takes the scene from the checkpoint; drop '" + scene + "'");
+      if (!studies.empty() && scene.empty())
+        throw InputError("--study needs a scene file (not --resume)");
       if (scene.empty() && resume.empty())
         {
           std::cerr << usage;
           return 1;
+        }
+      if (!studies.empty())
+        {
+          run_study(scene, overrides, studies, std::cout);
+          return 0;
         }
 
       const auto simulation = resume.empty() ? std::make_unique<Simulation>(scene, overrides)

@@ -20,22 +20,6 @@ namespace lamella
       return dealii::Utilities::trim(s);
     }
 
-    /// Splits "A/B/Entry=value" into section path, entry and value.
-    void split_override(const std::string &text, std::vector<std::string> &path,
-                        std::string &entry, std::string &value)
-    {
-      const auto eq = text.find('=');
-      if (eq == std::string::npos)
-        throw InputError("override '" + text +
-                         "': expected 'Section/Entry=value'");
-      value     = trim(text.substr(eq + 1));
-      path      = dealii::Utilities::split_string_list(text.substr(0, eq), '/');
-      if (path.empty() || path.back().empty())
-        throw InputError("override '" + text + "': no entry name");
-      entry = path.back();
-      path.pop_back();
-    }
-
     std::string join(const std::vector<std::string> &parts)
     {
       std::string out;
@@ -81,30 +65,41 @@ namespace lamella
   void Parameters::apply_overrides()
   {
     for (const auto &text : overrides)
+      overridden.insert(set_entry(prm, text, "override -s '" + text + "'"));
+  }
+
+  std::string set_entry(dealii::ParameterHandler &prm, const std::string &text,
+                        const std::string &source)
+  {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos)
+      throw InputError(source + ": expected 'Section/Entry=value'");
+    const std::string value = trim(text.substr(eq + 1));
+    std::vector<std::string> path =
+      dealii::Utilities::split_string_list(text.substr(0, eq), '/');
+    if (path.empty() || path.back().empty())
+      throw InputError(source + ": no entry name");
+    const std::string entry = path.back();
+    path.pop_back();
+    unsigned entered = 0;
+    try
       {
-        std::vector<std::string> path;
-        std::string              entry, value;
-        split_override(text, path, entry, value);
-        unsigned entered = 0;
-        try
+        for (const auto &s : path)
           {
-            for (const auto &s : path)
-              {
-                prm.enter_subsection(s);
-                ++entered;
-              }
-            prm.set(entry, value);
+            prm.enter_subsection(s);
+            ++entered;
           }
-        catch (const dealii::ExceptionBase &exc)
-          {
-            for (; entered > 0; --entered)
-              prm.leave_subsection();
-            throw InputError("override -s '" + text + "': " + one_line(exc));
-          }
+        prm.set(entry, value);
+      }
+    catch (const dealii::ExceptionBase &exc)
+      {
         for (; entered > 0; --entered)
           prm.leave_subsection();
-        overridden.insert(join(path) + "/" + entry);
+        throw InputError(source + ": " + one_line(exc));
       }
+    for (; entered > 0; --entered)
+      prm.leave_subsection();
+    return join(path) + "/" + entry;
   }
 
   void Parameters::enter(const std::string &subsection)

@@ -95,6 +95,13 @@ namespace lamella
     Parameters &p;
   };
 
+  /// Sets one "Section/Sub/Entry=value" in @p prm, as -s does, and returns
+  /// the entry's path "Section/Sub/Entry". A malformed text, an unknown
+  /// entry or a value against the entry's pattern throws InputError
+  /// "@p source: PROBLEM" (@p source names the flag that gave @p text).
+  std::string set_entry(dealii::ParameterHandler &prm, const std::string &text,
+                        const std::string &source);
+
   /// Parses "a=1, b=2.5" into named constants for muParser expressions.
   std::map<std::string, double> parse_constants(Parameters &p, const std::string &entry);
 
