@@ -93,7 +93,7 @@ namespace lamella
       for (const auto &path : paths)
         if (path == "Simulation/Time step")
           return {"steps", 1, "order p of error ~ dt^p (the time step varies, the mesh does not)"};
-      return {"", 0, "no order: the varied entries change neither the mesh nor the time step"};
+      return {"", 0, "none: the varied entries change neither the mesh nor the time step"};
     }
 
     /// Writes the chart script beside the CSV: log-log error against wall
@@ -261,7 +261,7 @@ namespace lamella
     const auto &sizes = reference.column == "vertices" ? vertex_counts : step_counts;
     for (unsigned int run = 1; run < n_runs && !reference.column.empty(); ++run)
       if (sizes[run] == sizes[run - 1])
-        reference = {"", 0, "no order: runs " + std::to_string(run) + " and " +
+        reference = {"", 0, "none: runs " + std::to_string(run) + " and " +
                               std::to_string(run + 1) + " have the same number of " +
                               reference.column};
     if (!reference.column.empty())
