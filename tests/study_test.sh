@@ -96,11 +96,15 @@ if command -v gnuplot > /dev/null; then
   fi
 fi
 
-# Only the time step: the order is in dt, against the number of steps.
-"$lamella" --study 'Simulation/Time step=0.2;0.1;0.05' "$work/wave.prm" \
-  -s 'Mesh/Rectangle/Subdivisions=32,32' -s 'Simulation/End time=2' > "$work/out_dt" 2>&1
+# Only the time step: the order is in dt, against the number of steps. A
+# fine mesh and long steps, so that Crank-Nicolson's phase error dominates.
+"$lamella" --study 'Simulation/Time step=0.4;0.2;0.1' "$work/wave.prm" \
+  -s 'Mesh/Rectangle/Subdivisions=48,48' -s 'Simulation/End time=4' > "$work/out_dt" 2>&1
 grep -q '^orders: order p of error ~ dt^p' "$work/out_dt" && pass "time-step study: order in dt" \
   || { fail "time-step study"; cat "$work/out_dt"; }
+order=$(awk -F, 'END { print $6 }' "$work/wave/study/convergence.csv")
+awk -v p="$order" 'BEGIN { exit !(p > 1.8 && p < 2.5) }' \
+  && pass "observed order in dt $order in (1.8, 2.5)" || fail "observed order in dt '$order', want 1.8..2.5"
 
 # --- bad input: one line, exit 1, no run -----------------------------------------
 expect_error() { # expect_error NAME NEEDLE ARGS...
