@@ -41,6 +41,21 @@ namespace lamella
       divergence.reinit(fem.n_dofs());
     }
 
+    /// The surface moved: new matrix values in the same patterns; the
+    /// components (topology) stay.
+    void refresh(FilmState &state, double dt, FlowContext &context) override
+    {
+      const SurfaceFEM &fem = *state.fem;
+      if (context.lumped_mass)
+        for (unsigned int i = 0; i < fem.n_dofs(); ++i)
+          mass.set(i, i, fem.lumped_mass()[i]);
+      else
+        mass.copy_from(fem.mass_matrix());
+      system.copy_from(mass);
+      system.add(drag * c2 * dt * dt, fem.stiffness_matrix());
+      solver.initialize(system, context.solver);
+    }
+
     void advance(FilmState &state, double dt, FlowContext &context) override
     {
       const SurfaceFEM &fem = *state.fem;

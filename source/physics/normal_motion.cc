@@ -27,6 +27,11 @@ namespace lamella
                       "Linear solver of the semi-implicit step (its matrix changes every step): "
                       "'cg' (Jacobi), 'amg' (Trilinos ML) or 'direct' (UMFPACK, refactored each step). "
                       "Tolerance and iteration cap from Linear solver.");
+    prm.declare_entry("Preconditioner reuse", "20", Patterns::Integer(1),
+                      "With Solver = amg: the multigrid hierarchy is rebuilt every this many steps "
+                      "(the matrix changes slowly as the surface moves; CG still solves with the "
+                      "current matrix to the tolerance). A resumed run matches the uninterrupted one "
+                      "to the solver tolerance, bit for bit only with 'cg' or 'direct'.");
     prm.declare_entry("Check stability limit", "true", Patterns::Bool(),
                       "For the explicit integrator: refuse to start above the estimated limit.");
     prm.declare_entry("Bubble volumes", "", Patterns::Anything(),
@@ -53,6 +58,7 @@ namespace lamella
     damping            = prm.get_double("Damping rate");
     solver_settings.method = prm.get("Solver");
     check_stability    = prm.get_bool("Check stability limit");
+    preconditioner_reuse = prm.get_integer("Preconditioner reuse");
     volume_change_time = prm.get_double("Volume change time");
     relaxation         = prm.get_double("Tangential relaxation");
     minimum_quality    = prm.get_double("Minimum quality");
@@ -236,8 +242,17 @@ namespace lamella
           w[S.offset[i] + a]   = state.normal_velocity[i] * e;
           rhs[S.offset[i] + a] = w[S.offset[i] + a] / inverse_mass[i] + dt * (force[i] * e);
         }
-    solver.initialize(system, solver_settings);
+    const auto filled = std::chrono::steady_clock::now();
+    // The AMG hierarchy of an earlier step's matrix (same pattern, values
+    // changed a little) still preconditions this one well: rebuilt only
+    // every Preconditioner reuse steps (counted in the run's steps, so a
+    // resumed run rebuilds at the same steps after its first). Jacobi reads
+    // the current diagonal.
+    if (solver_settings.method != "amg" || !preconditioner_built || state.step % preconditioner_reuse == 0)
+      solver.initialize(system, solver_settings);
+    preconditioner_built = true;
     solver.solve(rhs, w);
+    seconds["velocity step: solve"] += std::chrono::duration<double>(std::chrono::steady_clock::now() - filled).count();
     state.report.add_solve(solver.last_iterations(), solver.last_relative_residual());
     for (unsigned int i = 0; i < state.mesh.n_vertices(); ++i)
       {

@@ -58,6 +58,8 @@ namespace lamella
     std::vector<double>            initial_volume;
     LinearSolverSettings           solver_settings;
     double                         limit = 0;
+    unsigned int                   preconditioner_reuse = 20;
+    bool                           preconditioner_built = false;
 
     std::unique_ptr<NormalSpaces>  spaces;
     std::unique_ptr<AirVolumes>    air;
