@@ -136,3 +136,26 @@ plot "doc/data/foam_border_flux_jump.csv" every ::1 using 1:2 with linespoints l
      0.008*x**-1 with lines dt 2 lc "gray" title "order 1"
 set autoscale x
 set key top right
+
+set output "doc/motion_convergence.png"
+set title "Moving films: error against mesh resolution"
+set xlabel "resolution (relative: catenoid 1/size factor, sphere 2^level / 8)"
+set ylabel "relative error"
+set logscale xy
+set xrange [0.8:5]
+set key top right
+plot "doc/data/motion_catenoid.csv" using 1:2 with linespoints lw 2 title "catenoid neck radius vs a (R = a cosh(d/2a))", \
+     "doc/data/motion_oscillation_l2_mesh.csv" using ($1/8):2 with linespoints lw 2 title "l = 2 oscillation frequency vs linear theory", \
+     "doc/data/motion_oscillation_l3_mesh.csv" using ($1/8):2 with linespoints lw 2 title "l = 3 oscillation frequency vs linear theory", \
+     4e-4*x**-2 with lines dt 2 lc "gray" title "order 2"
+set autoscale x
+
+set output "doc/motion_stability_limit.png"
+set title "Explicit normal step (symplectic Euler): stability limit, bisection vs estimate"
+set xlabel "smallest edge x sqrt(h / 500 nm) [relative to level 2, 500 nm]"
+set ylabel "largest stable dt [s]"
+set key top left
+plot "doc/data/motion_stability_limit.csv" using ($4/0.000425943):4 with points pt 6 ps 2 lw 2 title "estimate 2/sqrt(lambda_max(2 sigma D^-1 K))", \
+     "doc/data/motion_stability_limit.csv" using ($4/0.000425943):5 with points pt 2 ps 2 lw 2 title "measured (bisection, 300 steps, +-0.3 %)", \
+     0.000425943*x with lines dt 2 lc "gray" title "proportional"
+unset logscale

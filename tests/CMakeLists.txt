@@ -57,7 +57,7 @@ add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.
 add_test(NAME runner_rejects_unknown_case
   COMMAND sh -c "\"$1\" bogus_case > /dev/null; [ $? -ne 0 ]" sh $<TARGET_FILE:test_waves>)
 lamella_test_program(test_flow draining_equilibrium draining_transient mass stability subsonic evaporation
-  strong_drag thin_film solver_tolerance split_wave_velocity)
+  strong_drag thin_film solver_tolerance split_wave_velocity rest_state spurious_velocity pressure_form_mass)
 
 add_executable(test_render render_test.cc)
 target_link_libraries(test_render lamella_core)
@@ -69,4 +69,4 @@ lamella_test_program(test_advection translation trajectory rotation_scalar rotat
 lamella_test_program(test_foam junction_constant junction_split junction_blob foam_mass three_films_equilibrium
   fill_from_junction continuity foam_waves foam_solvers)
 lamella_test_program(test_output thickness_rate hdf5_velocity)
-lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map)
+lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble)

@@ -5,6 +5,8 @@
 // stability limit, and which integrator survives which step.
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/vector.h>
 
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
@@ -17,6 +19,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <set>
 
 using namespace lamella;
 using namespace lamella::testing;
@@ -373,7 +376,7 @@ namespace
       {"deforming_sphere", {"Mesh/Icosphere/Refinement level=4", "Simulation/End time=2", "Linear solver/Method=cg"}},
       {"catenoid", {"Simulation/End time=2"}},
       {"cube_frame", {"Simulation/End time=2"}},
-      {"double_bubble_relax", {"Simulation/End time=2", "Normal motion/Minimum quality=0"}}};
+      {"double_bubble_relax", {"Simulation/End time=2"}}};
     for (const auto &c : cases)
       {
         auto o = c.o;
@@ -409,7 +412,7 @@ namespace
           }
         const bool bubbles = V0.size() > 1;
         check(c.scene + ": " + std::to_string(steps) + " steps, air volume drift" + (bubbles ? "" : " (no bubble)"),
-              steps >= (c.scene == "double_bubble_relax" ? 10u : 1000u) && volume <= 1e-10, volume, "<= 1e-10" + stop);
+              steps >= 1000 && volume <= 1e-10, volume, "<= 1e-10" + stop);
         check(c.scene + ": film mass drift", mass <= 1e-12, mass, "<= 1e-12");
       }
   }
@@ -451,6 +454,115 @@ namespace
     check("symplectic euler fails above its limit (1.1 x)", !ok["symplectic euler"][1.1], "");
     check("semi-implicit survives at 100 x the explicit limit", ok["semi-implicit"][100.], "");
   }
+
+  struct SphereFit
+  {
+    dealii::Point<3> center;
+    double           radius = 0, rms = 0;
+    dealii::Point<3> centroid;
+  };
+
+  /// Least-squares sphere through the vertices of the triangles with the
+  /// given pair of regions: |x|^2 = 2 c.x + k, r^2 = k + |c|^2.
+  SphereFit fit_film(const SurfaceMesh &mesh, std::array<int, 2> regions)
+  {
+    std::sort(regions.begin(), regions.end());
+    std::set<unsigned int> vertices;
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      {
+        auto r = mesh.regions[t];
+        std::sort(r.begin(), r.end());
+        if (r == regions)
+          vertices.insert(mesh.triangles[t].begin(), mesh.triangles[t].end());
+      }
+    dealii::FullMatrix<double> A(4, 4);
+    dealii::Vector<double>     b(4), c(4);
+    SphereFit                  fit;
+    for (const unsigned int i : vertices)
+      {
+        const auto  &x   = mesh.vertices[i];
+        const double row[4] = {2 * x[0], 2 * x[1], 2 * x[2], 1};
+        for (unsigned int a = 0; a < 4; ++a)
+          {
+            for (unsigned int e = 0; e < 4; ++e)
+              A(a, e) += row[a] * row[e];
+            b[a] += row[a] * x.norm_square();
+          }
+        fit.centroid += x / double(vertices.size());
+      }
+    A.gauss_jordan();
+    A.vmult(c, b);
+    fit.center = dealii::Point<3>(c[0], c[1], c[2]);
+    fit.radius = std::sqrt(c[3] + fit.center.norm_square());
+    for (const unsigned int i : vertices)
+      fit.rms += std::pow(mesh.vertices[i].distance(fit.center) - fit.radius, 2) / vertices.size();
+    fit.rms = std::sqrt(fit.rms);
+    return fit;
+  }
+
+  /// A double bubble relaxing from the radical-plane start (flat film
+  /// between the bubbles) to the standard double bubble: three spherical
+  /// caps with 1/r3 = 1/r1 - 1/r2 meeting at 120 degrees. Angles from the
+  /// fitted spheres at their common ring (each film's tangent there,
+  /// normal to the ring, towards the film).
+  void double_bubble()
+  {
+    std::vector<double> h, relation_error, angle_error;
+    for (const double size : {0.003, 0.0015})
+      {
+        Simulation       sim(source_dir + "/prm/double_bubble_relax.prm",
+                             quiet({"Mesh/Bubble cluster/Mesh size=" + number(size), "Images/Interval=0"}));
+        const RunSummary s     = sim.run();
+        const auto      &mesh  = sim.state().mesh;
+        const SphereFit  f1 = fit_film(mesh, {0, 1}), f2 = fit_film(mesh, {0, 2}), f3 = fit_film(mesh, {1, 2});
+        const double     curvature = 1 / f2.radius - 1 / f1.radius;
+        relation_error.push_back(std::abs(1 / f3.radius - curvature) / curvature);
+        // The ring where the outer spheres meet.
+        const double               d = f1.center.distance(f2.center);
+        const dealii::Tensor<1, 3> n = (f2.center - f1.center) / d;
+        const double t = (d * d + f1.radius * f1.radius - f2.radius * f2.radius) / (2 * d);
+        const double ring = std::sqrt(f1.radius * f1.radius - t * t);
+        dealii::Tensor<1, 3> u = dealii::cross_product_3d(n, dealii::Tensor<1, 3>({0, 0, 1}));
+        if (u.norm() < 1e-6)
+          u = dealii::cross_product_3d(n, dealii::Tensor<1, 3>({0, 1, 0}));
+        u /= u.norm();
+        double worst = 0;
+        for (unsigned int k = 0; k < 8; ++k)
+          {
+            const dealii::Tensor<1, 3> radial = std::cos(k * M_PI / 4) * u +
+                                                std::sin(k * M_PI / 4) * dealii::cross_product_3d(n, u);
+            const dealii::Point<3>     P = f1.center + t * n + ring * radial;
+            const dealii::Tensor<1, 3> along = dealii::cross_product_3d(n, radial);
+            std::array<dealii::Tensor<1, 3>, 3> tangent;
+            for (unsigned int f = 0; f < 3; ++f)
+              {
+                const SphereFit     &fit    = f == 0 ? f1 : f == 1 ? f2 : f3;
+                dealii::Tensor<1, 3> normal = (P - fit.center) / (P - fit.center).norm();
+                dealii::Tensor<1, 3> w      = fit.centroid - P;
+                w -= (w * normal) * normal + (w * along) * along;
+                tangent[f] = w / w.norm();
+              }
+            for (unsigned int a = 0; a < 3; ++a)
+              worst = std::max(worst, std::abs(std::acos(tangent[a] * tangent[(a + 1) % 3]) * 180 / M_PI - 120));
+          }
+        angle_error.push_back(worst);
+        h.push_back(0.003 / size);
+        std::cout << "  mesh size " << size << " (" << mesh.n_vertices() << " vertices): r1 = " << f1.radius
+                  << ", r2 = " << f2.radius << ", r3 = " << f3.radius << " (flat at the start), 1/r2 - 1/r1 = " << curvature << ", 1/r3 = " << 1 / f3.radius << "; fit rms "
+                  << std::max({f1.rms, f2.rms, f3.rms}) << " m; max normal speed " << s.final.max_normal_speed
+                  << " m/s; angles within " << worst << " deg of 120\n";
+      }
+    const auto p = convergence_table("Double bubble: |1/r3 - (1/r2 - 1/r1)| / (1/r2 - 1/r1) after relaxing",
+                                     "motion_double_bubble.csv", "refinement", h, relation_error,
+                                     {{"max_angle_error_deg", angle_error}}, "relative_error");
+    check("double bubble: 1/r3 = 1/r1 - 1/r2 within 0.5 % on the finer mesh", relation_error.back() < 5e-3,
+          relation_error.back(), "< 5e-3 (1 at the flat start)");
+    check("double bubble: films meet at 120 degrees within 0.1 degree", angle_error.back() < 0.1, angle_error.back(),
+          "< 0.1 deg (9 at the flat start)");
+    check("double bubble: both errors fall with the mesh", relation_error[1] < relation_error[0] &&
+                                                             angle_error[1] < angle_error[0],
+          relation_error[1] / relation_error[0], "< 1");
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -458,5 +570,5 @@ int main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
   return run_cases(argc, argv, {{"catenoid", catenoid}, {"oscillation", oscillation},
                                 {"stability_limit", stability_limit}, {"volume_and_mass", volume_and_mass},
-                                {"stability_map", stability_map}});
+                                {"stability_map", stability_map}, {"double_bubble", double_bubble}});
 }

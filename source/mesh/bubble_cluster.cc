@@ -91,8 +91,14 @@ namespace lamella
       prm.declare_entry("Bubbles", "", dealii::Patterns::Anything(),
                         "Spheres 'x, y, z, r' [m] separated by ';' (e.g. '0, 0, 0, 0.03; "
                         "0.04, 0, 0, 0.025'); bubble k (from 1) is region k. Where spheres "
-                        "overlap, the air belongs to the smaller one. Empty: place Number of "
-                        "bubbles at random.");
+                        "overlap, see Overlaps. Empty: place Number of bubbles at random.");
+      prm.declare_entry("Overlaps", "smaller bubble", dealii::Patterns::Selection("smaller bubble|radical plane"),
+                        "Who owns the air where two spheres overlap. 'smaller bubble': all of it "
+                        "(the film between them is a cap of the smaller sphere, meeting the other "
+                        "two films at 180 degrees: far from equilibrium). 'radical plane': the lens "
+                        "is split by the plane through the spheres' intersection circle (a flat film "
+                        "between them; the power diagram of the spheres), near the equilibrium of a "
+                        "double bubble whose centres are sqrt(r1^2 + r2^2 - r1 r2) apart.");
       prm.declare_entry("Number of bubbles", "10", dealii::Patterns::Integer(1, 1000),
                         "Random cluster: how many bubbles (each overlaps an earlier one).");
       prm.declare_entry("Radius range", "0.02, 0.035",
@@ -110,6 +116,7 @@ namespace lamella
     {
       Subsection s(prm, "Bubble cluster");
       mesh_size = prm.get_positive("Mesh size");
+      radical_planes = prm.get("Overlaps") == "radical plane";
       const std::string listed = prm.get("Bubbles");
       if (!listed.empty())
         {
@@ -161,8 +168,24 @@ namespace lamella
       // sphere list.
       std::mt19937 random(spheres.size());
       std::string  error;
-      // The spheres each fragment volume lies in.
+      // The spheres each fragment volume lies in; the bubble that owns it;
+      // the radical-plane disks' pieces with the pair of spheres of each.
       std::map<int, std::vector<unsigned int>> inside;
+      std::map<int, int>                       owner;
+      std::map<int, dealii::Point<3>>          centre;
+      std::map<int, std::pair<unsigned int, unsigned int>> disk_of;
+      // 'smaller bubble': the smallest sphere a fragment lies in owns it.
+      const auto region_of = [&](const std::vector<unsigned int> &set) {
+        int    region = 0;
+        double best   = std::numeric_limits<double>::infinity();
+        for (const unsigned int i : set)
+          if (spheres[i].radius < best)
+            {
+              best   = spheres[i].radius;
+              region = i + 1;
+            }
+        return region;
+      };
       for (unsigned int attempt = 0; attempt < 4; ++attempt)
         {
           gmsh::clear();
@@ -180,19 +203,77 @@ namespace lamella
                   volumes.emplace_back(3, tag);
                 }
               inside.clear();
+              disk_of.clear();
+              // Radical planes: a disk through each overlapping pair's
+              // intersection circle, wider than it (on the plane, points
+              // are inside both spheres or outside both, so the part
+              // beyond the circle is in the air and removed after the
+              // fragments are made).
+              gmsh::vectorpair                                 tools(volumes.begin() + 1, volumes.end());
+              std::vector<std::pair<unsigned int, unsigned int>> pairs;
+              for (unsigned int i = 0; radical_planes && i < spheres.size(); ++i)
+                for (unsigned int j = i + 1; j < spheres.size(); ++j)
+                  {
+                    const double ri = spheres[i].radius, rj = spheres[j].radius;
+                    const double d  = spheres[i].center.distance(spheres[j].center);
+                    if (!(d < ri + rj && d > std::abs(ri - rj)))
+                      continue;
+                    const dealii::Tensor<1, 3> n = (spheres[j].center - spheres[i].center) / d;
+                    const double           t = (d * d + ri * ri - rj * rj) / (2 * d), ring = std::sqrt(ri * ri - t * t);
+                    const dealii::Point<3> o = spheres[i].center + t * n;
+                    const int              disk = gmsh::model::occ::addDisk(0, 0, 0, 1.3 * ring, 1.3 * ring);
+                    const dealii::Tensor<1, 3> axis = dealii::cross_product_3d(dealii::Tensor<1, 3>({0, 0, 1}), n);
+                    if (axis.norm() > 1e-12)
+                      gmsh::model::occ::rotate({{2, disk}}, 0, 0, 0, axis[0], axis[1], axis[2],
+                                               std::acos(std::clamp(n[2], -1., 1.)));
+                    else if (n[2] < 0)
+                      gmsh::model::occ::rotate({{2, disk}}, 0, 0, 0, 1, 0, 0, M_PI);
+                    gmsh::model::occ::translate({{2, disk}}, o[0], o[1], o[2]);
+                    tools.emplace_back(2, disk);
+                    pairs.emplace_back(i, j);
+                  }
               if (volumes.size() > 1)
                 {
                   gmsh::vectorpair              fragments;
                   std::vector<gmsh::vectorpair> map;
-                  gmsh::model::occ::fragment({volumes[0]}, gmsh::vectorpair(volumes.begin() + 1, volumes.end()),
-                                             fragments, map);
+                  gmsh::model::occ::fragment({volumes[0]}, tools, fragments, map);
                   for (unsigned int i = 0; i < map.size(); ++i)
                     for (const auto &[dim, tag] : map[i])
-                      inside[tag].push_back(i);
+                      if (dim == 3)
+                        inside[tag].push_back(i);
+                      else if (dim == 2 && i >= volumes.size())
+                        disk_of[tag] = pairs[i - volumes.size()];
                 }
               else
                 inside[volumes[0].second] = {0};
               gmsh::model::occ::synchronize();
+              for (const auto &[tag, pair] : disk_of)
+                {
+                  std::vector<int> up, down;
+                  gmsh::model::getAdjacencies(2, tag, up, down);
+                  if (up.empty())
+                    gmsh::model::occ::remove({{2, tag}}, true);
+                }
+              gmsh::model::occ::synchronize();
+              owner.clear();
+              for (const auto &[tag, set] : inside)
+                {
+                  if (!radical_planes || set.size() == 1)
+                    {
+                      owner[tag] = region_of(set);
+                      continue;
+                    }
+                  // Pieces of a lens are convex: their centre of mass is
+                  // inside, on their side of every radical plane.
+                  double x, y, z;
+                  gmsh::model::occ::getCenterOfMass(3, tag, x, y, z);
+                  unsigned int best = set[0];
+                  for (const unsigned int i : set)
+                    if (power(i, dealii::Point<3>(x, y, z)) < power(best, dealii::Point<3>(x, y, z)))
+                      best = i;
+                  owner[tag]  = best + 1;
+                  centre[tag] = dealii::Point<3>(x, y, z);
+                }
               gmsh::option::setNumber("Mesh.MeshSizeMax", mesh_size);
             }
           catch (...)
@@ -223,17 +304,6 @@ namespace lamella
       // smallest sphere enclosing each). A surface with the same bubble on
       // both sides, inside an overlap, is no film. Topology from gmsh's
       // fragment map, so small patches are labelled as surely as large ones.
-      const auto region_of = [&](const std::vector<unsigned int> &set) {
-        int    region = 0;
-        double best   = std::numeric_limits<double>::infinity();
-        for (const unsigned int i : set)
-          if (spheres[i].radius < best)
-            {
-              best   = spheres[i].radius;
-              region = i + 1;
-            }
-        return region;
-      };
       gmsh::vectorpair surfaces;
       gmsh::model::getEntities(surfaces, 2);
       for (const auto &[dim, tag] : surfaces)
@@ -244,6 +314,26 @@ namespace lamella
             continue;
           std::vector<int> up, down;
           gmsh::model::getAdjacencies(dim, tag, up, down);
+          const auto        &p      = mesh.vertices;
+          const auto         corner = [&](unsigned int e) { return index.at(nodes[e]); };
+          if (disk_of.count(tag))
+            {
+              // A piece of a radical plane between two lens pieces: its
+              // normal points out of the one whose centre lies behind it.
+              if (up.size() != 2 || owner.at(up[0]) == owner.at(up[1]))
+                continue;
+              for (unsigned int e = 0; e + 3 <= nodes.size(); e += 3)
+                {
+                  const std::array<unsigned int, 3> tri{{corner(e), corner(e + 1), corner(e + 2)}};
+                  const dealii::Tensor<1, 3>        n =
+                    dealii::cross_product_3d(p[tri[1]] - p[tri[0]], p[tri[2]] - p[tri[0]]);
+                  const bool first_behind = n * (centre.at(up[0]) - p[tri[0]]) < 0;
+                  mesh.triangles.push_back(tri);
+                  mesh.regions.push_back(first_behind ? std::array<int, 2>{{owner.at(up[0]), owner.at(up[1])}}
+                                                      : std::array<int, 2>{{owner.at(up[1]), owner.at(up[0])}});
+                }
+              continue;
+            }
           std::vector<unsigned int> a = up.empty() ? std::vector<unsigned int>() : inside[up[0]];
           std::vector<unsigned int> b = up.size() < 2 ? std::vector<unsigned int>() : inside[up[1]];
           std::sort(a.begin(), a.end());
@@ -255,9 +345,8 @@ namespace lamella
                              " does not separate two fragments of one sphere; move the bubbles apart a little");
           const unsigned int k = crossed[0];
           const bool         a_inside = std::binary_search(a.begin(), a.end(), k);
-          const int          inner = region_of(a_inside ? a : b), outer = region_of(a_inside ? b : a);
-          const auto        &p      = mesh.vertices;
-          const auto         corner = [&](unsigned int e) { return index.at(nodes[e]); };
+          const auto         owner_of = [&](unsigned int side) { return side < up.size() ? owner.at(up[side]) : 0; };
+          const int          inner = owner_of(a_inside ? 0 : 1), outer = owner_of(a_inside ? 1 : 0);
           const Sphere      &on     = spheres[k];
           if (inner == outer)
             continue;
@@ -276,7 +365,15 @@ namespace lamella
 
   private:
     std::vector<Sphere> spheres;
-    double              mesh_size = 0.005;
+    double              mesh_size      = 0.005;
+    bool                radical_planes = false;
+
+    /// |x - c|^2 - r^2: negative inside; the smallest owns x in the power
+    /// diagram, whose faces are the radical planes.
+    double power(unsigned int i, const dealii::Point<3> &x) const
+    {
+      return x.distance_square(spheres[i].center) - spheres[i].radius * spheres[i].radius;
+    }
   };
 
   LAMELLA_REGISTER(MeshSource, BubbleClusterSource, "bubble cluster",
