@@ -69,4 +69,4 @@ lamella_test_program(test_advection translation trajectory rotation_scalar rotat
 lamella_test_program(test_foam junction_constant junction_split junction_blob foam_mass three_films_equilibrium
   fill_from_junction continuity foam_waves foam_solvers)
 lamella_test_program(test_output thickness_rate hdf5_velocity)
-lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble)
+lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble weight)

@@ -563,6 +563,42 @@ namespace
                                                              angle_error[1] < angle_error[0],
           relation_error[1] / relation_error[0], "< 1");
   }
+
+  /// The film's weight: a free bubble falls at g (tension and air pressure
+  /// exert no net force on it); with Normal motion/Weight = false it stays.
+  void weight()
+  {
+    for (const bool on : {true, false})
+      {
+        Simulation sim(source_dir + "/prm/oscillating_bubble.prm",
+                       quiet({"Physics/Gravity=0, 0, -9.81", "Normal motion/Weight=" + std::string(on ? "true" : "false"),
+                              "Mesh/Displacement=0; 0; 0", "Mesh/Icosphere/Refinement level=4",
+                              "Simulation/End time=0.002", "Images/Interval=0"}));
+        // The enclosed air's centroid: vertices move along their normals
+        // only, so the vertices' own centroid is no measure of the fall.
+        const auto centroid_z = [](const FilmState &s) {
+          double z = 0, volume = 0;
+          for (const auto &t : s.mesh.triangles)
+            {
+              const auto  &a = s.mesh.vertices[t[0]], &b = s.mesh.vertices[t[1]], &c = s.mesh.vertices[t[2]];
+              const double v = dealii::cross_product_3d(b - dealii::Point<3>(), c - dealii::Point<3>()) *
+                               (a - dealii::Point<3>()) / 6;
+              z += v * (a[2] + b[2] + c[2]) / 4;
+              volume += v;
+            }
+          return z / volume;
+        };
+        const double z0 = centroid_z(sim.state());
+        sim.run();
+        const double t = sim.state().time, fall = z0 - centroid_z(sim.state()), exact = on ? 0.5 * 9.81 * t * t : 0;
+        // Symplectic Euler: the fall after n steps is g dt^2 n(n+1)/2.
+        const double n = std::round(t / sim.time_step()), discrete = on ? 9.81 * std::pow(sim.time_step(), 2) * n * (n + 1) / 2 : 0;
+        check(std::string("Weight = ") + (on ? "true: falls g dt^2 n(n+1)/2 (0.5 g t^2 = " + number(exact) + " m)" : "false: stays"),
+              std::abs(fall - discrete) < 5e-3 * std::max(discrete, 1e-8), fall,
+              number(discrete) + " m +- 0.5 % (normal-only vertex motion translates a polyhedron to O(h^2): "
+                                 "0.64 % off on level 3, 0.16 % on level 4)");
+      }
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -570,5 +606,5 @@ int main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
   return run_cases(argc, argv, {{"catenoid", catenoid}, {"oscillation", oscillation},
                                 {"stability_limit", stability_limit}, {"volume_and_mass", volume_and_mass},
-                                {"stability_map", stability_map}, {"double_bubble", double_bubble}});
+                                {"stability_map", stability_map}, {"double_bubble", double_bubble}, {"weight", weight}});
 }

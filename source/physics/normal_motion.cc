@@ -32,6 +32,10 @@ namespace lamella
                       "(the matrix changes slowly as the surface moves; CG still solves with the "
                       "current matrix to the tolerance). A resumed run matches the uninterrupted one "
                       "to the solver tolerance, bit for bit only with 'cg' or 'direct'.");
+    prm.declare_entry("Weight", "true", Patterns::Bool(),
+                      "The film's weight rho h g (Physics/Gravity) in the normal motion. A free bubble "
+                      "then falls (the model has no air drag or buoyancy): false keeps gravity for the "
+                      "other stages only, as for a bubble held in place.");
     prm.declare_entry("Check stability limit", "true", Patterns::Bool(),
                       "For the explicit integrator: refuse to start above the estimated limit.");
     prm.declare_entry("Bubble volumes", "", Patterns::Anything(),
@@ -58,6 +62,7 @@ namespace lamella
     damping            = prm.get_double("Damping rate");
     solver_settings.method = prm.get("Solver");
     check_stability    = prm.get_bool("Check stability limit");
+    weight             = prm.get_bool("Weight");
     preconditioner_reuse = prm.get_integer("Preconditioner reuse");
     volume_change_time = prm.get_double("Volume change time");
     relaxation         = prm.get_double("Tangential relaxation");
@@ -180,7 +185,8 @@ namespace lamella
       {
         const double m  = rho * state.thickness[i] * fem.lumped_mass()[i];
         inverse_mass[i] = 1 / m;
-        force[i] += m * state.material.gravity;
+        if (weight)
+          force[i] += m * state.material.gravity;
       }
     // The bubbles' pressures that balance these forces against volume
     // change (a bubble at rest: its Laplace pressure); the volume

@@ -53,7 +53,7 @@ namespace lamella
     std::map<std::string, double>  seconds;
     std::string                    integrator = "semi-implicit";
     double                         damping = 0, volume_change_time = 1, relaxation = 0, minimum_quality = 0.05;
-    bool                           check_stability = true;
+    bool                           check_stability = true, weight = true;
     std::map<int, double>          requested_volume;
     std::vector<double>            initial_volume;
     LinearSolverSettings           solver_settings;
