@@ -83,6 +83,18 @@ set key top left
 plot "doc/data/flow_stability.csv" every ::1 using (0.1/$1):2 with linespoints lw 2 pt 7 title "split (explicit waves): dt ~ h/c", \
      "doc/data/flow_stability.csv" every ::1 using (0.1/$1):4 with linespoints lw 2 pt 5 title "coupled: set by the flow (positivity), not by h"
 
+set output "doc/spurious_velocity.png"
+set title "Velocity left at the draining equilibrium (10 cm vertical film, gamma = 40/s, t = 4 s)"
+set xlabel "cells per side"
+set ylabel "max |u| [m/s]"
+set key center right
+set xrange [6:80]
+plot "doc/data/spurious_velocity.csv" every ::1 using 1:2 with linespoints lw 2 pt 7 title "centred pressure force", \
+     "doc/data/spurious_velocity.csv" every ::1 using 1:8 with linespoints lw 2 pt 5 title "well-balanced (round-off)", \
+     0.05*x**-1 with lines dt 2 lc "gray" title "order 1"
+set autoscale x
+set key top right
+
 set output "doc/tradeoff_draining.png"
 set title "Speed against accuracy: draining transient (every scheme, advection, solver, 8^2..64^2)"
 set xlabel "wall time [s]"

@@ -8,14 +8,17 @@
 
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
+#include <lamella/physics/film_forces.h>
 
 #include "test_support.h"
 
 #include <deal.II/base/function_parser.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 using namespace lamella;
 using namespace lamella::testing;
@@ -479,6 +482,176 @@ namespace
               "< 5 % (relative RMS)");
       }
   }
+
+  /// Largest |u| over the triangles [m/s].
+  double max_speed(const FilmState &state)
+  {
+    double speed = 0;
+    for (const Tangent &u : state.velocity)
+      speed = std::max(speed, u.norm());
+    return speed;
+  }
+
+  /// From the P1 exponential h = H exp(g.x / c^2) (the discrete rest state
+  /// of the well-balanced form) and u = 0, undamped: the largest |u| and
+  /// the largest change of h relative to max h after the run.
+  std::pair<double, double> rest_drift(const std::string &scene, const std::string &form,
+                                       const std::array<double, 3> &g, std::vector<std::string> o)
+  {
+    const std::string gravity = number(g[0]) + ", " + number(g[1]) + ", " + number(g[2]);
+    o.insert(o.end(), {"Physics/Gravity=" + gravity, "Physics/Flow tension=294.3",
+                       "Film flow/Pressure form=" + form, "Film flow/Damping rate=0",
+                       "Initial conditions/Function constants=H=500, gx=" + number(g[0]) +
+                         ", gy=" + number(g[1]) + ", gz=" + number(g[2]),
+                       "Initial conditions/Thickness=H*exp((gx*x+gy*y+gz*z)/c^2)",
+                       "Initial conditions/Velocity=0; 0; 0", "Analytic solution/Thickness="});
+    Simulation   sim(scene, quiet(o));
+    const Vector start = sim.state().thickness;
+    const RunSummary s = sim.run();
+    if (s.status != "completed")
+      throw std::runtime_error(s.status + ": " + s.diagnosis);
+    Vector change = sim.state().thickness;
+    change -= start;
+    return {max_speed(sim.state()), change.linfty_norm() / start.linfty_norm()};
+  }
+
+  /// Issue 9, item 1: the exponential at rest stays at rest, exactly, with
+  /// the well-balanced pressure form on tilted flat films (both diagonal
+  /// orientations against gravity, and an inclined plane), a sphere and a
+  /// foam; the centred form starts to move from the same state.
+  void rest_state()
+  {
+    const double c30 = std::cos(M_PI / 6), s30 = std::sin(M_PI / 6), c20 = std::cos(M_PI / 9),
+                 s20 = std::sin(M_PI / 9);
+    const auto rectangle = [](const std::string &first, const std::string &second) {
+      return std::vector<std::string>{"Mesh/Source=rectangle", "Mesh/Rectangle/Subdivisions=24,24",
+                                      "Mesh/Rectangle/First edge=" + first,
+                                      "Mesh/Rectangle/Second edge=" + second,
+                                      "Simulation/Time step=0.005", "Simulation/End time=5"};
+    };
+    const auto edge = [](double x, double y, double z) {
+      return number(0.1 * x) + ", " + number(0.1 * y) + ", " + number(0.1 * z);
+    };
+    const std::array<double, 3> down = {{0, 0, -9.81}};
+    struct Case
+    {
+      std::string                 name, scene;
+      std::array<double, 3>       g;
+      std::vector<std::string>    overrides;
+    };
+    const std::string swirl = std::string(LAMELLA_SOURCE_DIR) + "/prm/sphere_swirl.prm";
+    const std::string foam  = std::string(LAMELLA_SOURCE_DIR) + "/prm/three_films.prm";
+    const std::vector<Case> cases = {
+      {"rectangle turned +30 deg in its vertical plane", newton, down,
+       rectangle(edge(c30, 0, s30), edge(-s30, 0, c30))},
+      {"rectangle turned -20 deg, edges swapped (other diagonals, other normal)", newton, down,
+       rectangle(edge(-s20, 0, c20), edge(c20, 0, s20))},
+      {"rectangle inclined 30 deg from vertical, gravity off its axes", newton, {{1.5, -2, -9.5}},
+       rectangle(edge(1, 0, 0), edge(0, s30, c30))},
+      {"icosphere (level 4, BFECC)", swirl, down,
+       {"Mesh/Icosphere/Refinement level=4", "Simulation/Time step=0.01", "Simulation/End time=5"}},
+      {"three films at a Plateau border", foam, down,
+       {"Mesh/Global refinements=1", "Simulation/Time step=0.005", "Simulation/End time=2.5"}}};
+    for (const Case &c : cases)
+      {
+        const auto balanced = rest_drift(c.scene, "well-balanced", c.g, c.overrides);
+        const auto centred  = rest_drift(c.scene, "centred", c.g, c.overrides);
+        std::cout << "  " << c.name << ": centred form max |u| " << centred.first << " m/s, h changed by "
+                  << centred.second << " of max h\n";
+        check("well-balanced at rest, " + c.name + ": max |u| [m/s]", balanced.first <= 1e-12, balanced.first,
+              "<= 1e-12");
+        check("well-balanced at rest, " + c.name + ": max |h - h(0)| / max h", balanced.second <= 1e-12,
+              balanced.second, "<= 1e-12");
+      }
+  }
+
+  /// Draining from a uniform film (gamma = 40/s, 4 s: settled to 1e-13 of
+  /// the start): the speed left at equilibrium is the spurious one. The
+  /// centred form's is first order in the mesh size; the well-balanced
+  /// form's is round-off, at no cost in the equilibrium's order. Also the
+  /// size of the correction, c^2 (G h / h_T - G log h), at equilibrium.
+  void spurious_velocity()
+  {
+    std::vector<double> n, speed[2], error[2], correction, correction_rms;
+    const std::string   forms[2] = {"centred", "well-balanced"};
+    for (const unsigned int N : {8u, 16u, 32u, 64u})
+      {
+        n.push_back(N);
+        for (unsigned int f = 0; f < 2; ++f)
+          {
+            Simulation sim(newton, draining(N, {"Film flow/Damping rate=40", "Film flow/Pressure form=" + forms[f],
+                                                "Simulation/End time=4", "Simulation/Time step=0.005"}));
+            const RunSummary s = sim.run();
+            speed[f].push_back(max_speed(sim.state()));
+            error[f].push_back(s.final.l2_error_nm);
+            if (f == 1)
+              {
+                const FilmState     &state = sim.state();
+                std::vector<double>  h_T;
+                std::vector<Tangent> force(state.fem->n_cells());
+                triangle_thickness(*state.fem, state.thickness, h_T);
+                add_pressure_balance(*state.fem, state.thickness, h_T, state.material.wave_speed_squared(), force);
+                double largest = 0, sum = 0;
+                for (unsigned int t = 0; t < force.size(); ++t)
+                  {
+                    largest = std::max(largest, force[t].norm());
+                    sum += state.fem->cell_areas()[t] * force[t].norm_square();
+                  }
+                correction.push_back(largest);
+                correction_rms.push_back(std::sqrt(sum / state.fem->total_area()));
+              }
+          }
+      }
+    const auto p = convergence_table(
+      "Spurious velocity after draining (10 cm vertical film, gamma = 40/s, t = 4 s): max |u| [m/s] of the centred "
+      "and well-balanced pressure forms, their RMS equilibrium errors [nm], and the largest well-balanced "
+      "correction c^2 |G h / h_T - G log h| [m/s^2]",
+      "spurious_velocity.csv", "cells_per_side", n, speed[0],
+      {{"well_balanced_max_speed", speed[1]},
+       {"centred_error_nm", error[0]},
+       {"well_balanced_error_nm", error[1]},
+       {"correction_max", correction},
+       {"correction_rms", correction_rms}},
+      "centred_max_speed");
+    const auto p_balanced = orders(n, error[1]), p_centred = orders(n, error[0]);
+    std::cout << "  equilibrium error order 32->64: centred " << p_centred[3] << ", well-balanced " << p_balanced[3]
+              << "; order of the correction 32->64: max " << orders(n, correction)[3] << ", RMS "
+              << orders(n, correction_rms)[3] << " (first order pointwise, G of the P1 interpolant of a quadratic)\n";
+    check("centred: spurious speed first order in the mesh size (32->64)", p[3] > 0.8 && p[3] < 1.3, p[3],
+          "0.8 .. 1.3");
+    for (unsigned int k = 0; k < n.size(); ++k)
+      check("well-balanced: speed left at equilibrium, " + std::to_string(int(n[k])) + "^2 cells [m/s]",
+            speed[1][k] <= 1e-12 && speed[1][k] < 1e-6 * speed[0][k], speed[1][k],
+            "<= 1e-12 and < 1e-6 x the centred " + text(speed[0][k]));
+    check("well-balanced: equilibrium order (16->32)", p_balanced[2] >= 1.8, p_balanced[2], ">= 1.8");
+    check("well-balanced: equilibrium order (32->64)", p_balanced[3] >= 1.8, p_balanced[3], ">= 1.8");
+  }
+
+  /// Mass per connected component over a run, relative, for both forms:
+  /// the Newton scene (gmsh mesh, 1000 steps) and the three-film foam.
+  void pressure_form_mass()
+  {
+    const std::string foam = std::string(LAMELLA_SOURCE_DIR) + "/prm/three_films.prm";
+    for (const std::string form : {"centred", "well-balanced"})
+      for (const auto &[name, scene, end, refinements] : {std::make_tuple("Newton scene", newton, 1.0, 0),
+                                                          std::make_tuple("three films", foam, 0.5, 1)})
+        {
+          Simulation sim(scene, quiet({"Film flow/Pressure form=" + form, "Simulation/Time step=0.001",
+                                       "Simulation/End time=" + number(end),
+                                       "Mesh/Global refinements=" + std::to_string(refinements)}));
+          unsigned int  n_components = 0;
+          const auto    component    = vertex_components(sim.state().mesh, n_components);
+          const auto    before       = component_masses(sim.state(), component, n_components);
+          sim.run();
+          const auto after = component_masses(sim.state(), component, n_components);
+          double     drift = 0;
+          for (unsigned int c = 0; c < n_components; ++c)
+            drift = std::max(drift, std::abs(after[c] - before[c]) / before[c]);
+          check(form + ": relative mass drift per component, " + name + " (" + std::to_string(n_components) +
+                  " component(s), " + std::to_string(int(std::round(end / 0.001))) + " steps)",
+                drift < 1e-12, drift, "< 1e-12");
+        }
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -494,5 +667,8 @@ int main(int argc, char **argv)
                     {"strong_drag", strong_drag},
                     {"thin_film", thin_film},
                     {"solver_tolerance", solver_tolerance},
-                    {"split_wave_velocity", split_wave_velocity}});
+                    {"split_wave_velocity", split_wave_velocity},
+                    {"rest_state", rest_state},
+                    {"spurious_velocity", spurious_velocity},
+                    {"pressure_form_mass", pressure_form_mass}});
 }

@@ -18,6 +18,11 @@ namespace lamella
   /// matrix depends on the mesh, dt and gamma only (factored once). Mass
   /// 1^T M h is conserved to round-off (1^T K = 0, 1^T D = 0), and the
   /// equilibrium c^2 grad h = h g_t is the exponential draining profile.
+  /// The well-balanced pressure form adds dt c^2 (G h / h_T - G log h) at
+  /// the old thickness to u~ (add_pressure_balance): the force at rest is
+  /// then -c^2 G log h, which cancels g_t on the P1 exponential, so that
+  /// profile with u = 0 is a rest state exactly (the flux h_T u~ = dt c^2
+  /// G h gives h+ = h). The centred form leaves a first-order residue.
   class CoupledScheme : public FlowScheme
   {
   public:
@@ -60,6 +65,8 @@ namespace lamella
     {
       const SurfaceFEM &fem = *state.fem;
       triangle_thickness(fem, state.thickness, h_T);
+      if (context.well_balanced)
+        add_pressure_balance(fem, state.thickness, h_T, dt * c2, state.velocity);
       flux.resize(fem.n_cells());
       for (unsigned int t = 0; t < fem.n_cells(); ++t)
         flux[t] = h_T[t] * state.velocity[t];

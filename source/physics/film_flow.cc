@@ -32,6 +32,19 @@ namespace lamella
     prm.declare_entry("Mass matrix", "lumped", Patterns::Selection("lumped|consistent"),
                       "Mass matrix of the thickness update: lumped (vertex areas) or "
                       "consistent P1.");
+    prm.declare_entry("Pressure form", "well-balanced", Patterns::Selection("well-balanced|centred"),
+                      "Pressure force of the coupled scheme (the split scheme has its "
+                      "own). 'centred': -c^2 G h+ / h_T, the P0 gradient of the new "
+                      "thickness over the old triangle mean; at the exponential "
+                      "equilibrium it misses gravity by a first-order residue that "
+                      "drag balances, a steady spurious velocity (mm/s on 32x32 "
+                      "cells). 'well-balanced': plus the explicit dt c^2 (G h / h_T "
+                      "- G log h) at the old thickness, so at rest the force is "
+                      "-c^2 G log h, which cancels g_t exactly on the P1 exponential: "
+                      "u = 0 to round-off at rest on any mesh, orientation, curved "
+                      "film or foam (with the weak wire condition). Both conserve "
+                      "mass to round-off; triangles with a vertex at h <= 0 use the "
+                      "centred force. Measured in doc/flow.md.");
     prm.declare_entry("Wire condition", "weak", Patterns::Selection("weak|strong"),
                       "No flow through a wire. 'weak': the weak divergence has no "
                       "boundary flux, so no mass crosses a wire (to round-off) and "
@@ -64,6 +77,7 @@ namespace lamella
       context.lumped_mass     = prm.get("Mass matrix") == "lumped";
       context.check_stability = prm.get_bool("Check stability limit");
       strong_wires            = prm.get("Wire condition") == "strong";
+      context.well_balanced   = prm.get("Pressure form") == "well-balanced";
       if (!is_zero_expression(prm.get("Force")))
         force = parse_expression(prm, "Force", constants, 3);
     }

@@ -1,5 +1,6 @@
 #include <lamella/physics/film_forces.h>
 
+#include <cmath>
 #include <map>
 
 namespace lamella
@@ -36,6 +37,26 @@ namespace lamella
               acceleration[d] += a[d];
           }
         velocity[t] += dt * tangential(acceleration, normals[t]);
+      }
+  }
+
+  void add_pressure_balance(const SurfaceFEM &fem, const Vector &h, const std::vector<double> &h_T,
+                            double c2_dt, std::vector<Tangent> &velocity)
+  {
+    for (unsigned int t = 0; t < fem.n_cells(); ++t)
+      {
+        const auto &v = fem.cell_dofs(t);
+        if (h[v[0]] <= 0 || h[v[1]] <= 0 || h[v[2]] <= 0)
+          continue;
+        // With r = h / h_T - 1: G h / h_T - G log h = G (r - log(1 + r)),
+        // free of the cancellation of log h ~ -15 at every vertex.
+        Tangent correction;
+        for (unsigned int k = 0; k < 3; ++k)
+          {
+            const double r = h[v[k]] / h_T[t] - 1;
+            correction += (r - std::log1p(r)) * fem.shape_gradients(t)[k];
+          }
+        velocity[t] += c2_dt * correction;
       }
   }
 

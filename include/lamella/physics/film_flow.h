@@ -25,6 +25,9 @@ namespace lamella
     /// correction, u+ = (u~ - dt grad(P)/(rho h)) / (1 + gamma dt), so the
     /// discrete equilibrium does not depend on dt.
     double                                    damping = 0;
+    /// Pressure force of the coupled scheme: well-balanced (the exponential
+    /// rest state exact, add_pressure_balance) or centred (-c^2 G h / h_T).
+    bool                                      well_balanced = true;
   };
 
   /// A thickness/flow scheme (MODEL.md section 3). Given the advected,

@@ -15,6 +15,17 @@ namespace lamella
                        dealii::Function<3> *force, double time, double dt,
                        std::vector<Tangent> &velocity);
 
+  /// The well-balanced pressure force (MODEL.md section 3, doc/flow.md):
+  /// adds dt c^2 ((G h)_T / h_T - (G log h)_T) to u, evaluated at the old
+  /// thickness h (h_T its triangle means). With the coupled scheme's
+  /// implicit -dt c^2 (G h+)_T / h_T the force at rest is then -c^2 G log h.
+  /// log h of the P1 interpolant of h0 exp(g.x / c^2) is linear on every
+  /// flat triangle, so G log h = g_t / c^2 there exactly (any mesh, curved
+  /// films, foams): the exponential is a discrete rest state. log needs
+  /// h > 0: a triangle with a vertex at h <= 0 keeps the centred force.
+  void add_pressure_balance(const SurfaceFEM &fem, const Vector &h, const std::vector<double> &h_T,
+                            double c2_dt, std::vector<Tangent> &velocity);
+
   /// No flow through a wire: removes, in every triangle with a wire edge,
   /// the velocity component normal to that edge (in the triangle's plane);
   /// a triangle with two wire edges (a frame corner) is brought to rest.
