@@ -149,6 +149,7 @@ plot "doc/data/foam_border_flux_jump.csv" every ::1 using 1:2 with linespoints l
 set autoscale x
 set key top right
 
+set termoption noenhanced
 set output "doc/motion_convergence.png"
 set title "Moving films: error against mesh resolution"
 set xlabel "resolution (relative: catenoid 1/size factor, sphere 2^level / 8)"
@@ -164,10 +165,11 @@ set autoscale x
 
 set output "doc/motion_stability_limit.png"
 set title "Explicit normal step (symplectic Euler): stability limit, bisection vs estimate"
-set xlabel "smallest edge x sqrt(h / 500 nm) [relative to level 2, 500 nm]"
+set xlabel "nominal edge 2^-level x sqrt(h / 500 nm), relative to level 2 at 500 nm"
 set ylabel "largest stable dt [s]"
 set key top left
-plot "doc/data/motion_stability_limit.csv" using ($4/0.000425943):4 with points pt 6 ps 2 lw 2 title "estimate 2/sqrt(lambda_max(2 sigma D^-1 K))", \
-     "doc/data/motion_stability_limit.csv" using ($4/0.000425943):5 with points pt 2 ps 2 lw 2 title "measured (bisection, 300 steps, +-0.3 %)", \
+plot "doc/data/motion_stability_limit.csv" using (2**(2-$1)*sqrt($3/500)):4 with points pt 6 ps 2 lw 2 title "estimate 2/sqrt(lambda_max(2 sigma D^-1 K))", \
+     "doc/data/motion_stability_limit.csv" using (2**(2-$1)*sqrt($3/500)):5 with points pt 2 ps 2 lw 2 title "measured (bisection, 300 steps, +-0.3 %)", \
      0.000425943*x with lines dt 2 lc "gray" title "proportional"
 unset logscale
+set termoption enhanced
