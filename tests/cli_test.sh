@@ -116,7 +116,10 @@ end"
 nonfinite rate_nan "rate_nan.prm:9: Initial conditions/Thickness rate" "subsection Initial conditions
   set Thickness rate = sqrt(-1-x)
 end"
-nonfinite velocity_inf "velocity_inf.prm:9: Initial conditions/Velocity" "subsection Initial conditions
+nonfinite velocity_inf "velocity_inf.prm:12: Initial conditions/Velocity = 'log(0*x); 0; 0': not finite" "subsection Simulation
+  set Stages = film flow
+end
+subsection Initial conditions
   set Velocity = log(0*x); 0; 0
 end"
 nonfinite force_inf "force_inf.prm:12: Film flow/Force" "subsection Simulation
@@ -141,6 +144,14 @@ end"
 nonfinite override_nan "command line (-s 'Film flow/Force=...'): Film flow/Force" "subsection Simulation
   set Stages = film flow
 end" -s "Film flow/Force=0; sqrt(-1); 0"
+
+# Found by fuzz_parameters: muParser's own exception for a constant it
+# cannot define used to end lamella with std::terminate.
+scene "$work/constant_name.prm" "subsection Initial conditions
+  set Function constants = h0=500, e-1=20
+end"
+expect_error "constant that is no name" 1 "constant_name.prm:9: Initial conditions/Function constants = 'h0=500, e-1=20': 'e-1' is no name for a constant" \
+  "$work/constant_name.prm"
 
 scene "$work/unbalanced.prm" "subsection Physics
   set Density = 1000"
@@ -189,6 +200,76 @@ expect_error "blow-up is stopped with a diagnosis" 3 "stage 'thickness waves'" \
 grep -q '"status": "numerical breakdown"' "$work/blowup/summary.json" \
   && pass "breakdown recorded in summary.json" || fail "breakdown not in summary.json"
 if grep -qiE "nan|inf" "$work/blowup/diagnostics.csv"; then fail "diagnostics.csv has non-finite rows"; else pass "no garbage rows written"; fi
+
+# --- no silent nonsense: conflicting stages, entries that would not act --------
+scene "$work/twice.prm" "subsection Simulation
+  set Stages = film flow, thickness waves
+end"
+expect_error "film flow + thickness waves refused" 1 "twice.prm:9: Simulation/Stages" "$work/twice.prm"
+scene "$work/fixed_flow.prm" "subsection Simulation
+  set Stages = film flow
+end
+subsection Thickness waves
+  set Fixed-thickness wires = 0
+end"
+expect_error "fixed-thickness wires with film flow refused" 1 \
+  "fixed_flow.prm:12: Thickness waves/Fixed-thickness wires = '0': only stage 'thickness waves' reads this entry" \
+  "$work/fixed_flow.prm"
+scene "$work/unlisted.prm" "subsection Film flow
+  set Damping rate = 5
+end"
+expect_error "entry of an unlisted stage refused" 1 "unlisted.prm:9: Film flow/Damping rate" "$work/unlisted.prm"
+expect_error "-s entry of an unlisted stage refused" 1 "command line (-s 'Evaporation/Rate=...')" \
+  "$work/good.prm" -s "Evaporation/Rate=3"
+scene "$work/scheme.prm" "subsection Simulation
+  set Stages = film flow
+end
+subsection Split scheme
+  set Mass correction = false
+end"
+expect_error "entry of an unselected flow scheme refused" 1 "Film flow/Scheme is 'coupled'" "$work/scheme.prm"
+scene "$work/source.prm" "subsection Mesh
+  subsection Icosphere
+    set Radius = 0.02
+  end
+end"
+expect_error "entry of an unselected mesh source refused" 1 "source.prm:10: Mesh/Icosphere/Radius" "$work/source.prm"
+scene "$work/tension.prm" "subsection Physics
+  set Surface tension = 0.03
+end"
+expect_error "surface tension without normal motion refused" 1 "Physics/Surface tension" "$work/tension.prm"
+scene "$work/velocity.prm" "subsection Initial conditions
+  set Velocity = 0; 0.01; 0
+end"
+expect_error "initial velocity without film flow refused" 1 "Initial conditions/Velocity" "$work/velocity.prm"
+# Defaults written out, and a -s that switches the module, are no conflict.
+"$lamella" "$src/prm/newton_pattern.prm" -s "Output/Directory=" -s "Mesh/Source=rectangle" \
+  -s "Simulation/End time=0.01" > /dev/null 2> "$work/err" \
+  && pass "-s Mesh/Source=rectangle on a scene with a mesh file runs" \
+  || { fail "-s Mesh/Source=rectangle refused"; cat "$work/err"; }
+
+# --- numerical stops name their cause; summary.json keeps the last valid state -
+grep -q '"final": {"step": 2, ' "$work/blowup/summary.json" \
+  && pass "summary.json final = step 2, the last valid state (stopped in step 3, no diagnostics row yet)" \
+  || { fail "summary.json final is not step 2"; grep final "$work/blowup/summary.json"; }
+swirl=("$src/prm/sphere_swirl.prm" -s "Mesh/Icosphere/Refinement level=3" -s "Images/Interval=0"
+       -s "Output/Progress=false" -s "Output/Interval=0" -s "Output/Diagnostics interval=0")
+expect_error "supersonic flow named as the cause" 3 "(supersonic: " "${swirl[@]}" \
+  -s "Output/Directory=$work/supersonic" -s "Initial conditions/Function constants=R=0.05, W=40"
+grep -q '"status": "numerical breakdown"' "$work/supersonic/summary.json" \
+  && grep -q '"final": {"step": [0-9]*, "time": [0-9.e-]*, "mass_kg": [0-9.e-]*' "$work/supersonic/summary.json" \
+  && pass "supersonic stop: summary.json with a finite final state" || fail "supersonic stop: summary.json"
+# The coupled flux fails by Mach number, not by step size (doc/flow.md);
+# a step above the split scheme's explicit limit is named as that, and the
+# Courant/Mach note comes from the state before the step, not from the
+# blown-up velocity (which read as "supersonic").
+expect_error "split scheme's step above its limit named as the cause" 3 \
+  "is at or above the stability limit ~0.00799859 s of the 'split' scheme" \
+  "$src/prm/newton_pattern.prm" -s "Output/Directory=$work/split_limit" -s "Mesh/Source=rectangle" \
+  -s "Mesh/Rectangle/Subdivisions=16,16" -s "Images/Interval=0" -s "Output/Progress=false" \
+  -s "Film flow/Scheme=split" -s "Film flow/Check stability limit=false" -s "Simulation/Time step=0.05"
+grep -q "supersonic" "$work/err" && fail "a still film's blow-up was called supersonic" \
+  || pass "a still film's blow-up is not called supersonic"
 
 echo "$passed passed, $failed failed"
 [ $failed -eq 0 ]

@@ -4,7 +4,7 @@
 // PVD files, for the flow and the wave scenes; a resumed run takes its mesh
 // from the checkpoint, never from the scene's file; damaged, truncated and
 // foreign checkpoints are refused with one line; a resume may not change
-// the physics.
+// the physics. The same holds once surfaces move (normal motion).
 
 #include <deal.II/base/mpi.h>
 
@@ -93,6 +93,12 @@ namespace
                    b.mesh.vertices.size()),
          "mesh vertices");
     note(a.mesh.triangles == b.mesh.triangles, "mesh triangles");
+    note(same_bits(a.normal_velocity.data(), a.normal_velocity.size(), b.normal_velocity.data(),
+                   b.normal_velocity.size()),
+         "normal velocity");
+    note(same_bits(a.air_volume_target.data(), a.air_volume_target.size(), b.air_volume_target.data(),
+                   b.air_volume_target.size()),
+         "air volume targets");
     return out.empty() ? "none" : out;
   }
 
@@ -187,6 +193,36 @@ namespace
     bit_identical("solid_body_rotation (transport, BFECC, level 3)",
                   source + "/prm/solid_body_rotation.prm", {"Mesh/Icosphere/Refinement level=3"}, 0.02,
                   20);
+  }
+
+  /// Moving surfaces: the vertices, their normal velocity and the bubbles'
+  /// volume targets carry over. A 2 cm bubble (icosphere level 2) with an
+  /// l = 2 bulge, explicit, inflated over 0.5 ms, so the targets depend on
+  /// the volume at the start and not on the checkpoint's; with film flow
+  /// on the moving surface too.
+  void motion_bubble()
+  {
+    const std::string dir = scratch("bubble-scene");
+    std::ofstream     prm(dir + "/bubble.prm");
+    prm << "subsection Simulation\n  set Name = bubble\n  set Stages = film flow, normal motion\nend\n"
+           "subsection Physics\n  set Flow tension = 0.025\n  set Gravity = 0, 0, -9.81\nend\n"
+           "subsection Mesh\n  set Source = icosphere\n  subsection Icosphere\n"
+           "    set Radius = 0.02\n    set Refinement level = 2\n  end\n"
+           "  set Displacement = 0.05*z*z/0.0004*x; 0.05*z*z/0.0004*y; 0.05*z*z/0.0004*z\nend\n"
+           "subsection Initial conditions\n  set Thickness = 500 + 100*z/0.02\nend\n"
+           "subsection Normal motion\n  set Integrator = symplectic euler\n"
+           "  set Bubble volumes = 1: 4e-5\n  set Volume change time = 5e-4\nend\n";
+    prm.close();
+    bit_identical("moving bubble (film flow + explicit normal motion, inflating)", dir + "/bubble.prm", {},
+                  2e-5, 40);
+  }
+
+  /// The catenoid scene (semi-implicit normal motion, tangential
+  /// relaxation: the thickness is remapped as vertices slide).
+  void motion_catenoid()
+  {
+    bit_identical("catenoid (semi-implicit normal motion, relaxation)", source + "/prm/catenoid.prm", {},
+                  0.002, 20);
   }
 
   /// A square film from an OBJ file in @p dir, run for 10 steps with a
@@ -313,6 +349,8 @@ int main(int argc, char **argv)
                     {"waves_crank_nicolson", waves_crank_nicolson},
                     {"waves_symplectic", waves_symplectic},
                     {"transport", transport},
+                    {"motion_bubble", motion_bubble},
+                    {"motion_catenoid", motion_catenoid},
                     {"mesh_from_checkpoint", mesh_from_checkpoint},
                     {"damaged", damaged}});
 }

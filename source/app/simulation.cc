@@ -218,6 +218,7 @@ namespace lamella
       if (stage_names.empty())
         prm.fail("Stages", "a scene needs at least one stage");
     }
+    require_consistent_scene(prm, stage_names, declare_parameters);
     {
       Subsection s(prm, "Physics");
       film.material.density         = prm.get_positive("Density");
@@ -263,6 +264,17 @@ namespace lamella
       }
     if (!checkpoint)
       require_finite_expressions(prm, film.mesh, film.time);
+    else
+      {
+        // The stages start from the checkpointed film (a stability limit of
+        // the moving surface reads its thickness); restore() below puts it
+        // back after whatever initialize() does to the fields.
+        film.thickness       = checkpoint->film.thickness;
+        film.thickness_rate  = checkpoint->film.thickness_rate;
+        film.velocity        = checkpoint->film.velocity;
+        film.normal_velocity = checkpoint->film.normal_velocity;
+        film.time            = checkpoint->film.time;
+      }
     for (auto &stage : stages)
       try
         {
@@ -293,6 +305,23 @@ namespace lamella
     film.time           = c.film.time;
     film.step           = c.film.step;
     film.report         = c.film.report;
+    if (c.film.normal_velocity.size() != 0 && c.film.normal_velocity.size() != film.mesh.n_vertices())
+      throw InputError(resumed_from + ": corrupted (its fields do not fit its mesh)");
+    if (!c.film.normal_velocity.empty() || !c.film.air_volume_target.empty())
+      {
+        film.normal_velocity   = std::move(c.film.normal_velocity);
+        film.air_volume_target = std::move(c.film.air_volume_target);
+      }
+    film.geometry_version = c.film.geometry_version;
+    if (!c.record.stage_states.empty())
+      {
+        if (c.record.stage_states.size() != stages.size())
+          throw InputError(resumed_from + ": corrupted (state of " +
+                           std::to_string(c.record.stage_states.size()) + " stages for " +
+                           std::to_string(stages.size()) + ")");
+        for (unsigned int k = 0; k < stages.size(); ++k)
+          stages[k]->restore_carried_state(c.record.stage_states[k]);
+      }
     initial_max_thickness = c.record.initial_max_thickness;
     resumed = std::make_unique<RunRecord>(std::move(c.record));
   }
@@ -352,7 +381,7 @@ namespace lamella
     return msg.str();
   }
 
-  void Simulation::check_finite(const std::string &stage) const
+  std::string Simulation::blow_up(const std::string &stage) const
   {
     // Blow-up detector: non-finite values, or thickness 100x beyond where
     // it started (no film physics does that within a step).
@@ -362,10 +391,7 @@ namespace lamella
     const double floor = -1e-12 * initial_max_thickness;
     for (unsigned int t = 0; t < film.velocity.size(); ++t)
       if (!std::isfinite(film.velocity[t].norm_square()))
-        {
-          throw NumericalBreakdown(where(stage) + "the velocity became non-finite in triangle " +
-                                   std::to_string(t));
-        }
+        return where(stage) + "the velocity became non-finite in triangle " + std::to_string(t);
     for (unsigned int i = 0; i < film.thickness.size(); ++i)
       {
         const double h = film.thickness[i];
@@ -380,12 +406,53 @@ namespace lamella
             << " (h = " << 1e9 * h << " nm at vertex " << i << ", (" << x[0] << ", "
             << x[1] << ", " << x[2] << "); initial max " << 1e9 * initial_max_thickness
             << " nm)";
-        for (const auto &s : stages)
-          if (const std::string note = s->diagnose(film, dt); !note.empty())
-            msg << "; " << note;
-        throw NumericalBreakdown(msg.str());
+        return msg.str();
       }
+    return "";
   }
+
+  namespace
+  {
+    /// What the stages change in a step, kept before it: a step that
+    /// breaks down is undone, so the diagnosis and summary.json's "final"
+    /// describe the last valid state, not the broken one.
+    struct StepStart
+    {
+      explicit StepStart(const FilmState &film)
+        : thickness(film.thickness), thickness_rate(film.thickness_rate), pressure(film.pressure),
+          velocity(film.velocity), normal_velocity(film.normal_velocity),
+          air_volume_target(film.air_volume_target), geometry_version(film.geometry_version),
+          report(film.report)
+      {
+        if (!film.normal_velocity.empty())
+          vertices = film.mesh.vertices;
+      }
+
+      void restore(FilmState &film) const
+      {
+        film.thickness         = thickness;
+        film.thickness_rate    = thickness_rate;
+        film.pressure          = pressure;
+        film.velocity          = velocity;
+        film.normal_velocity   = normal_velocity;
+        film.air_volume_target = air_volume_target;
+        film.report            = report;
+        if (film.geometry_version != geometry_version && vertices.size() == film.mesh.n_vertices())
+          {
+            film.mesh.vertices = vertices;
+            film.fem->move_vertices();
+          }
+        film.geometry_version = geometry_version;
+      }
+
+      Vector                        thickness, thickness_rate, pressure;
+      std::vector<Tangent>          velocity, normal_velocity;
+      std::vector<double>           air_volume_target;
+      std::vector<dealii::Point<3>> vertices;
+      unsigned int                  geometry_version;
+      StepReport                    report;
+    };
+  } // namespace
 
   RunSummary Simulation::run()
   {
@@ -469,6 +536,8 @@ namespace lamella
       record.last                  = summary.final;
       record.fields                = fields.series();
       record.diagnostics_bytes     = diagnostics.csv_bytes();
+      for (const auto &stage : stages)
+        record.stage_states.push_back(stage->carried_state());
       fill_timing();
       record.wall_time = summary.wall_time;
       write_checkpoint(checkpoint_path(output_directory),
@@ -511,18 +580,34 @@ namespace lamella
         for (unsigned int n = film.step + 1; n <= steps; ++n)
           {
             film.report = StepReport();
-            for (unsigned int k = 0; k < stages.size(); ++k)
+            const StepStart start(film);
+            std::string     failure;
+            bool            out_of_range = false;
+            for (unsigned int k = 0; k < stages.size() && failure.empty(); ++k)
               {
                 dealii::TimerOutput::Scope scope(timer, stage_names[k]);
                 try
                   {
                     stages[k]->advance(film, dt);
+                    failure      = blow_up(stage_names[k]);
+                    out_of_range = !failure.empty();
                   }
                 catch (const NumericalBreakdown &e)
                   {
-                    throw NumericalBreakdown(where(stage_names[k]) + e.what());
+                    failure = where(stage_names[k]) + e.what();
                   }
-                check_finite(stage_names[k]);
+              }
+            if (!failure.empty())
+              {
+                start.restore(film);
+                // The stages explain a blow-up from the state before it: a
+                // stability limit, a Courant or Mach number.
+                if (out_of_range)
+                  for (const auto &s : stages)
+                    if (const std::string note = s->diagnose(film, dt); !note.empty())
+                      failure += "; " + note;
+                summary.final = diagnostics.measure(film, exact_thickness.get());
+                throw NumericalBreakdown(failure);
               }
             film.step = n;
             film.time = n * dt;

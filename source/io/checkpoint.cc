@@ -201,6 +201,24 @@ namespace lamella
       film.pressure                 = get_vector(r);
     }
 
+    /// What moving surfaces carry from step to step beyond the mesh (its
+    /// vertices are in MESH): the Lagrangian velocity, the air volume
+    /// targets, the move count, and the motion columns of the summary rows
+    /// (the DIAG layout predates them).
+    void put_motion(ByteWriter &w, const FilmState &film)
+    {
+      w.put_array(film.normal_velocity.data(), film.normal_velocity.size());
+      w.put_array(film.air_volume_target.data(), film.air_volume_target.size());
+      w.put(film.geometry_version);
+    }
+
+    void get_motion(ByteReader &r, FilmState &film)
+    {
+      film.normal_velocity   = r.get_array<Tangent>();
+      film.air_volume_target = r.get_array<double>();
+      film.geometry_version  = r.get<unsigned int>();
+    }
+
     std::string serialized(const std::vector<dealii::XDMFEntry> &entries)
     {
       std::ostringstream              text;
@@ -250,6 +268,19 @@ namespace lamella
     });
     payload.section("MESH", [&](ByteWriter &w) { put_mesh(w, film.mesh); });
     payload.section("FILM", [&](ByteWriter &w) { put_film(w, film); });
+    payload.section("MOVE", [&](ByteWriter &w) {
+      put_motion(w, film);
+      for (const auto *row : {&record.initial, &record.last})
+        {
+          w.put(row->volume_drift);
+          w.put(row->max_normal_speed);
+        }
+    });
+    payload.section("STAG", [&](ByteWriter &w) {
+      w.put<std::uint64_t>(record.stage_states.size());
+      for (const auto &s : record.stage_states)
+        w.put_array(s.data(), s.size());
+    });
     payload.section("DIAG", [&](ByteWriter &w) {
       w.put_array(record.initial_masses.data(), record.initial_masses.size());
       w.put(record.initial_max_thickness);
@@ -342,6 +373,26 @@ namespace lamella
         c.record.initial               = get_row(diag);
         c.record.last                  = get_row(diag);
 
+        // Sections a checkpoint of a static run from before moving
+        // surfaces does not have: then there is no motion state.
+        if (sections.count("MOVE"))
+          {
+            auto &move = section("MOVE");
+            get_motion(move, c.film);
+            for (auto *row : {&c.record.initial, &c.record.last})
+              {
+                row->volume_drift     = move.get<double>();
+                row->max_normal_speed = move.get<double>();
+              }
+          }
+        if (sections.count("STAG"))
+          {
+            auto      &stages = section("STAG");
+            const auto count  = stages.get<std::uint64_t>();
+            for (std::uint64_t k = 0; k < count; ++k)
+              c.record.stage_states.push_back(stages.get_array<double>());
+          }
+
         auto &outputs        = section("OUTP");
         c.record.fields.count = outputs.get<unsigned int>();
         const auto records    = outputs.get<std::uint64_t>();
@@ -370,6 +421,9 @@ namespace lamella
     ByteWriter w;
     put_mesh(w, film.mesh);
     put_film(w, film);
+    // Static runs keep the digests they had before surfaces moved.
+    if (!film.normal_velocity.empty() || !film.air_volume_target.empty())
+      put_motion(w, film);
     std::ostringstream hex;
     hex << std::hex << std::setw(16) << std::setfill('0') << fnv1a(w.bytes.data(), w.bytes.size());
     return hex.str();

@@ -85,14 +85,11 @@ namespace lamella
     thickness_nm *= 1e9;
     rate_nm *= 1e9;
 
-    dealii::DataOut<2, 3> out;
-    out.add_data_vector(fem.dof_handler(), thickness_nm, "thickness_nm");
-    out.add_data_vector(fem.dof_handler(), rate_nm, "thickness_rate_nm_per_s");
-    // P0 velocity as cell data: components and speed.
     std::array<Vector, 4> velocity;
-    if (state.velocity.size() == fem.n_cells())
+    const char           *velocity_names[] = {"velocity_x", "velocity_y", "velocity_z", "speed"};
+    const bool            has_velocity     = state.velocity.size() == fem.n_cells();
+    if (has_velocity)
       {
-        const char *names[] = {"velocity_x", "velocity_y", "velocity_z", "speed"};
         for (unsigned int d = 0; d < 4; ++d)
           velocity[d].reinit(fem.n_cells());
         for (unsigned int t = 0; t < fem.n_cells(); ++t)
@@ -101,26 +98,38 @@ namespace lamella
               velocity[d][t] = state.velocity[t][d];
             velocity[3][t] = state.velocity[t].norm();
           }
-        for (unsigned int d = 0; d < 4; ++d)
-          out.add_data_vector(fem.dof_handler(), velocity[d], names[d]);
       }
     fill_colour(state);
-    out.add_data_vector(*colour_dofs, colour, std::vector<std::string>(3, "colour"),
-                        std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
-                          3, dealii::DataComponentInterpretation::component_is_part_of_vector));
-    Vector pressure;
-    if (state.pressure.size() == fem.n_dofs())
-      {
-        fem.to_sheets(state.pressure, pressure);
-        out.add_data_vector(fem.dof_handler(), pressure, "integrated_pressure");
-      }
+    Vector     pressure;
+    const bool has_pressure = state.pressure.size() == fem.n_dofs();
+    if (has_pressure)
+      fem.to_sheets(state.pressure, pressure);
     std::vector<Vector> scaled(extra.size());
     for (unsigned int k = 0; k < extra.size(); ++k)
-      {
-        fem.to_sheets(*extra[k].values, scaled[k]);
+      fem.to_sheets(*extra[k].values, scaled[k]);
+
+    // The HDF5 file gets the vertex fields only: deal.II writes it with
+    // merged vertices (its unmerged path mixes nodes up), which would make
+    // the P0 velocity one triangle's value per vertex. The VTU keeps each
+    // triangle's own vertices, so the velocity is exact there (cell data).
+    const auto add_fields = [&](dealii::DataOut<2, 3> &out, bool with_velocity) {
+      out.add_data_vector(fem.dof_handler(), thickness_nm, "thickness_nm");
+      out.add_data_vector(fem.dof_handler(), rate_nm, "thickness_rate_nm_per_s");
+      if (with_velocity && has_velocity)
+        for (unsigned int d = 0; d < 4; ++d)
+          out.add_data_vector(fem.dof_handler(), velocity[d], velocity_names[d]);
+      out.add_data_vector(*colour_dofs, colour, std::vector<std::string>(3, "colour"),
+                          std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
+                            3, dealii::DataComponentInterpretation::component_is_part_of_vector));
+      if (has_pressure)
+        out.add_data_vector(fem.dof_handler(), pressure, "integrated_pressure");
+      for (unsigned int k = 0; k < extra.size(); ++k)
         out.add_data_vector(fem.dof_handler(), scaled[k], extra[k].name);
-      }
-    out.build_patches(fem.mapping());
+      out.build_patches(fem.mapping());
+    };
+    dealii::DataOut<2, 3> out;
+    if (vtu)
+      add_fields(out, true);
     dealii::DataOutBase::VtkFlags flags;
     flags.compression_level = dealii::DataOutBase::VtkFlags::best_speed;
     out.set_flags(flags);
@@ -145,15 +154,17 @@ namespace lamella
       }
     if (hdf5)
       {
+        dealii::DataOut<2, 3> vertex_fields;
+        add_fields(vertex_fields, false);
         dealii::DataOutBase::DataOutFilter filter(
           dealii::DataOutBase::DataOutFilterFlags(true, true));
-        out.write_filtered_data(filter);
+        vertex_fields.write_filtered_data(filter);
         const std::string h5   = stem.str() + ".h5";
         const std::string path = directory + "/" + h5;
         require_room_for(filter, path);
         try
           {
-            out.write_hdf5_parallel(filter, path + ".tmp", MPI_COMM_SELF);
+            vertex_fields.write_hdf5_parallel(filter, path + ".tmp", MPI_COMM_SELF);
           }
         catch (const dealii::ExceptionBase &)
           {
@@ -162,7 +173,7 @@ namespace lamella
             throw OutputError(path + ": cannot write the HDF5 file (full disk or no permission?)");
           }
         rename_into_place(path + ".tmp", path);
-        written.xdmf_entries.push_back(out.create_xdmf_entry(filter, h5, state.time, MPI_COMM_SELF));
+        written.xdmf_entries.push_back(vertex_fields.create_xdmf_entry(filter, h5, state.time, MPI_COMM_SELF));
       }
     ++written.count;
     write_indices();

@@ -73,6 +73,7 @@ namespace lamella
       fem.divergence(flux, divergence);
       mass.vmult(rhs, state.thickness);
       rhs.add(-drag * dt, divergence);
+      previous = state.thickness;
       // The old thickness is the CG start: a few iterations suffice.
       solver.solve(rhs, state.thickness);
       state.report.add_solve(solver.last_iterations(), solver.last_relative_residual());
@@ -88,6 +89,11 @@ namespace lamella
               << context.solver.tolerance << ")";
           throw NumericalBreakdown(msg.str());
         }
+      // The scheme has no rate of its own: the rate it reports (VTU
+      // thickness_rate, wave energy) is the step's (h+ - h) / dt.
+      state.thickness_rate = state.thickness;
+      state.thickness_rate -= previous;
+      state.thickness_rate /= dt;
 
       fem.gradient(state.thickness, gradient);
       for (unsigned int t = 0; t < fem.n_cells(); ++t)
@@ -131,7 +137,7 @@ namespace lamella
     double                       c2 = 0, drag = 1;
     dealii::SparseMatrix<double> mass, system;
     SPDSolver                    solver;
-    Vector                       rhs, divergence;
+    Vector                       rhs, divergence, previous;
     std::vector<double>          h_T;
     std::vector<Tangent>         flux, gradient;
   };

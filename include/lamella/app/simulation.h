@@ -29,8 +29,8 @@ namespace lamella
     unsigned int                  first_step = 0; ///< > 0: resumed from a checkpoint there
     double                        wall_time = 0;  ///< of all sessions of the run
     std::map<std::string, double> ms_per_step; ///< per TimerOutput section, this session
-    /// "final" is the last measured valid state: the initial one until the
-    /// first diagnostics row after it.
+    /// "final" is the last valid state: the last diagnostics row, or the
+    /// state before the step that broke down (measured after undoing it).
     DiagnosticsRow                initial, final;
     std::string                   state_digest; ///< of the final state (checkpoint.h)
   };
@@ -86,7 +86,9 @@ namespace lamella
     /// Parses the initial and analytic fields; evaluates the initial ones
     /// on the mesh when @p evaluate (not when resuming).
     void setup_initial_fields(Parameters &prm, bool evaluate);
-    void check_finite(const std::string &stage) const;
+    /// Why the state after @p stage is no valid film (non-finite, negative
+    /// or runaway thickness, non-finite velocity); empty if it is one.
+    std::string blow_up(const std::string &stage) const;
     /// "step N (t = a -> b s), stage 'S': " for a message about this step.
     std::string where(const std::string &stage) const;
     void write_summary(const RunSummary &summary) const;

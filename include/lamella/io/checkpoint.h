@@ -30,6 +30,9 @@ namespace lamella
     FieldSeries         fields;                 ///< VTU/HDF5 count and index records
     std::uint64_t       diagnostics_bytes = 0;  ///< length of diagnostics.csv
     double              wall_time = 0;          ///< wall seconds of the sessions so far
+    /// Per listed stage, in order: what it carries between steps beyond
+    /// FilmState (Stage::carried_state()).
+    std::vector<std::vector<double>> stage_states;
   };
 
   /// A checkpoint read back. film holds the model's mesh and every field;

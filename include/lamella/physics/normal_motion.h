@@ -35,6 +35,14 @@ namespace lamella
     void        advance(FilmState &state, double dt) override;
     std::string diagnose(const FilmState &state, double dt) const override;
     std::map<std::string, double> part_timings() const override { return seconds; }
+    /// The bubbles' volumes at the start: the targets are relative to them,
+    /// so a resumed run must not take them from its moved mesh.
+    std::vector<double> carried_state() const override { return initial_volume; }
+    void restore_carried_state(const std::vector<double> &volumes) override
+    {
+      if (!volumes.empty())
+        initial_volume = volumes;
+    }
 
     /// 2 / sqrt(lambda_max(2 sigma D^-1 K)), D = diag(rho h_i A_i): the
     /// step above which the explicit integrator is unstable (membrane waves

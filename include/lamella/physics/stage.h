@@ -6,8 +6,10 @@
 #include <lamella/base/registry.h>
 #include <lamella/physics/film_state.h>
 
+#include <chrono>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace lamella
 {
@@ -28,6 +30,31 @@ namespace lamella
     /// Wall seconds spent in the stage's parts so far (for the per-stage
     /// breakdown in summary.json); empty if it has none.
     virtual std::map<std::string, double> part_timings() const { return {}; }
+    /// What the stage carries from one step to the next beyond FilmState
+    /// (a reference volume, a history), for checkpoints; restored after
+    /// initialize() when a run resumes. Empty: nothing.
+    virtual std::vector<double> carried_state() const { return {}; }
+    virtual void                restore_carried_state(const std::vector<double> & /*state*/) {}
+  };
+
+  /// Splits a stage's step into named parts: lap(part) adds the wall time
+  /// since the previous lap (or construction) to seconds[part].
+  class PartClock
+  {
+  public:
+    explicit PartClock(std::map<std::string, double> &seconds)
+      : seconds(seconds), start(std::chrono::steady_clock::now())
+    {}
+    void lap(const std::string &part)
+    {
+      const auto now = std::chrono::steady_clock::now();
+      seconds[part] += std::chrono::duration<double>(now - start).count();
+      start = now;
+    }
+
+  private:
+    std::map<std::string, double>        &seconds;
+    std::chrono::steady_clock::time_point start;
   };
 
   /// Start-up check of an explicit method: throws InputError naming the
