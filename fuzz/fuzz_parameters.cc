@@ -1,11 +1,13 @@
 // libFuzzer harness: a scene file against every declared parameter, as
 // lamella reads it: Parameters::parse, overrides, the origin of an entry
-// (which walks the file's text), named constants and an expression. Lines
+// (which walks the file's text), the check for entries that would not act
+// (another walk), named constants and an expression. Lines
 // at the start of the input of the form '-s Section/Entry=value' become
 // overrides. Every malformed scene must end in InputError.
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <lamella/app/input_checks.h>
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
 #include <lamella/base/parameters.h>
@@ -32,6 +34,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
   try
     {
       prm.parse(file, overrides);
+      std::vector<std::string> stages;
+      {
+        lamella::Subsection s(prm, "Simulation");
+        stages = prm.get_list("Stages");
+      }
+      // The walk over the scene's text for entries that would not act.
+      lamella::require_consistent_scene(prm, stages, lamella::Simulation::declare_parameters);
       lamella::Subsection s(prm, "Initial conditions");
       prm.origin("Thickness");
       const auto constants = lamella::parse_constants(prm, "Function constants");

@@ -4,6 +4,8 @@
 #include <lamella/base/errors.h>
 #include <lamella/base/parameters.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -217,6 +219,15 @@ namespace lamella
         if (eq == std::string::npos)
           p.fail(entry, "expected 'name=value' pairs, got '" + item + "'");
         const std::string name = trim(item.substr(0, eq));
+        // muParser throws its own exception type (no std::exception) for a
+        // name it cannot define: checked here, as it would define it.
+        const bool identifier =
+          !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
+          std::all_of(name.begin(), name.end(),
+                      [](unsigned char c) { return std::isalnum(c) || c == '_'; });
+        if (!identifier)
+          p.fail(entry, "'" + name + "' is no name for a constant (letters, digits and '_', "
+                        "starting with a letter)");
         try
           {
             constants[name] = std::stod(item.substr(eq + 1));
@@ -272,6 +283,11 @@ namespace lamella
     catch (const std::exception &exc)
       {
         p.fail(entry, std::string("cannot evaluate the expression: ") + exc.what());
+      }
+    catch (...)
+      {
+        // muParser's own exceptions (mu::ParserError) are no std::exception.
+        p.fail(entry, "cannot evaluate the expression");
       }
     p.record_expression({p.describe(entry), p.get(entry), all, n_components});
     return f;
