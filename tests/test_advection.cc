@@ -367,7 +367,15 @@ namespace
                                         {{"steps", steps}, {"mass_change_%", percent(bfecc_mass)}});
     const auto p_bn = convergence_table("... BFECC without limiter", "advection_rotation_bfecc_unlimited.csv",
                                         "frequency", n, bfecc_free);
-    check("rotation: SL order (fixed CFL)", p_sl.back() > 0.9, p_sl.back(), "> 0.9");
+    // Semi-Lagrangian at fixed CFL is first order (interpolation error
+    // h^2 per step, 1/h steps), approached from below (0.72, 0.82, 0.90
+    // measured). The order alone had a 0.2 % margin and would pass a scheme
+    // that is first order but much less accurate: the error itself is
+    // bounded too, 10 % above the measured 6.18e-2.
+    check("rotation: SL order (fixed CFL) approaches 1 from below",
+          p_sl.back() > 0.85 && p_sl.back() < 1.1 && p_sl[p_sl.size() - 2] < p_sl.back(), p_sl.back(),
+          "0.85 .. 1.1, rising");
+    check("rotation: SL error after one turn, f = 64", sl.back() < 0.068, sl.back(), "< 0.068 (measured 0.0618)");
     check("rotation: BFECC order (fixed CFL)", p_bf.back() > 1.8, p_bf.back(), "> 1.8");
     check("rotation: unlimited BFECC order", p_bn.back() > 1.8, p_bn.back(), "> 1.8");
     check("rotation: BFECC error / SL error on the finest mesh", bfecc.back() < 0.2 * sl.back(),

@@ -251,16 +251,34 @@ namespace
   void subsonic()
   {
     const std::string swirl = std::string(LAMELLA_SOURCE_DIR) + "/prm/sphere_swirl.prm";
-    const auto run = [&](double W) {
+    Vector     still_thickness, swirled_thickness;
+    const auto run = [&](double W, Vector *thickness = nullptr) {
       Simulation sim(swirl, quiet({"Mesh/Icosphere/Refinement level=4",
                                    "Initial conditions/Function constants=R=0.05, W=" + number(W),
                                    "Simulation/End time=3"}));
-      return sim.run();
+      const RunSummary summary = sim.run();
+      if (thickness)
+        *thickness = sim.state().thickness;
+      return summary;
     };
     const double c = std::sqrt(1.0 / 1000);
-    const RunSummary slow = run(0.4); // |u| <= 0.4 * 0.05 = 2 cm/s
-    check("coupled: subsonic swirl (Mach " + number(0.02 / c).substr(0, 4) + ") runs 300 steps with h > 0",
-          slow.steps == 300 && slow.final.min_thickness_nm > 0, slow.final.min_thickness_nm, "> 0 nm");
+    const RunSummary slow = run(0.4, &swirled_thickness); // |u| <= 0.4 * 0.05 = 2 cm/s
+    run(0, &still_thickness);
+    const double mach = slow.initial.max_speed / c;
+    check("coupled: subsonic swirl (Mach " + number(mach).substr(0, 4) + ") runs 300 steps with h > 0",
+          slow.steps == 300 && slow.final.min_thickness_nm > 0 && mach > 0.5, slow.final.min_thickness_nm, "> 0 nm");
+    // The run must have carried the film: its thickness differs from the
+    // unstirred film's by the graded profile turned about the axis (~0.3
+    // rad/s for 3 s), and the swirl is still there. A flux or advection
+    // that ignores u leaves the two the same.
+    Vector difference = swirled_thickness;
+    difference -= still_thickness;
+    const double moved_nm = 1e9 * difference.l2_norm() / std::sqrt(double(difference.size()));
+    check("coupled: the subsonic swirl moves the thickness (RMS difference from the unstirred film)",
+          moved_nm > 50, moved_nm, "> 50 nm (measured 109)");
+    check("coupled: the swirl is still there after 3 s (final / initial max |u|)",
+          slow.final.max_speed > 0.7 * slow.initial.max_speed, slow.final.max_speed / slow.initial.max_speed,
+          "> 0.7 (measured 1.35)");
     try
       {
         run(4.0); // 20 cm/s
