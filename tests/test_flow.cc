@@ -475,12 +475,15 @@ namespace
     for (const std::string scheme : {"split", "coupled"})
       {
         const double dt = quarter / 400;
-        Simulation sim(newton, draining(32, {"Film flow/Scheme=" + scheme, "Physics/Gravity=0, 0, 0",
-                                             "Film flow/Damping rate=0", "Advection/Method=none",
-                                             "Split scheme/Wave integrator=crank nicolson",
-                                             "Initial conditions/Thickness=500+5*cos(pi*x/0.1)",
-                                             "Simulation/Time step=" + number(dt),
-                                             "Simulation/End time=" + number(quarter)}));
+        std::vector<std::string> o = {"Film flow/Scheme=" + scheme, "Physics/Gravity=0, 0, 0",
+                                      "Film flow/Damping rate=0", "Advection/Method=none",
+                                      "Initial conditions/Thickness=500+5*cos(pi*x/0.1)",
+                                      "Simulation/Time step=" + number(dt), "Simulation/End time=" + number(quarter)};
+        // Only the split scheme reads its wave integrator (set otherwise, it
+        // is refused as having no effect).
+        if (scheme == "split")
+          o.push_back("Split scheme/Wave integrator=crank nicolson");
+        Simulation sim(newton, draining(32, o));
         sim.run();
         const auto &state = sim.state();
         double error = 0, norm = 0;

@@ -514,7 +514,7 @@ namespace
                              quiet({"Mesh/Bubble cluster/Mesh size=" + number(size), "Images/Interval=0"}));
         const RunSummary s     = sim.run();
         const auto      &mesh  = sim.state().mesh;
-        const SphereFit  f1 = fit_film(mesh, {0, 1}), f2 = fit_film(mesh, {0, 2}), f3 = fit_film(mesh, {1, 2});
+        const SphereFit  f1 = fit_film(mesh, {{0, 1}}), f2 = fit_film(mesh, {{0, 2}}), f3 = fit_film(mesh, {{1, 2}});
         const double     curvature = 1 / f2.radius - 1 / f1.radius;
         relation_error.push_back(std::abs(1 / f3.radius - curvature) / curvature);
         // The ring where the outer spheres meet.

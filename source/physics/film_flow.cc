@@ -104,13 +104,8 @@ namespace lamella
 
   void FilmFlow::advance(FilmState &state, double dt)
   {
-    using Clock = std::chrono::steady_clock;
-    auto       start = Clock::now();
-    const auto lap   = [&](const std::string &part) {
-      const auto now = Clock::now();
-      seconds[part] += std::chrono::duration<double>(now - start).count();
-      start = now;
-    };
+    PartClock  clock(seconds);
+    const auto lap = [&](const std::string &part) { clock.lap(part); };
     if (state.geometry_version != geometry_seen)
       {
         // The surface moved: what depends on its shape, anew.

@@ -271,13 +271,8 @@ namespace lamella
 
   void NormalMotion::advance(FilmState &state, double dt)
   {
-    using Clock = std::chrono::steady_clock;
-    auto       start = Clock::now();
-    const auto lap   = [&](const std::string &part) {
-      const auto now = Clock::now();
-      seconds[part] += std::chrono::duration<double>(now - start).count();
-      start = now;
-    };
+    PartClock  clock(seconds);
+    const auto lap = [&](const std::string &part) { clock.lap(part); };
     if (spaces->dimension.size() != state.mesh.n_vertices())
       throw NumericalBreakdown("normal motion: the mesh changed its vertices (remeshing is not supported yet)");
     spaces->update(state);
