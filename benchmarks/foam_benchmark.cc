@@ -17,6 +17,8 @@
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
 
+#include "benchmark_options.h"
+
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -50,23 +52,12 @@ namespace
 int main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
-  std::string  src = ".", csv_dir = "doc/data";
-  unsigned int steps = 200;
-  for (int k = 1; k + 1 < argc; k += 2)
-    {
-      const std::string arg = argv[k];
-      if (arg == "--source-dir")
-        src = argv[k + 1];
-      else if (arg == "--csv-dir")
-        csv_dir = argv[k + 1];
-      else if (arg == "--steps")
-        steps = std::stoul(argv[k + 1]);
-      else
-        {
-          std::cerr << "usage: lamella-foam-benchmark [--source-dir DIR] [--csv-dir DIR] [--steps N]\n";
-          return 1;
-        }
-    }
+  benchmarks::Options options;
+  options.steps = 200;
+  if (!benchmarks::parse_options(argc, argv, "lamella-foam-benchmark", options))
+    return 1;
+  const std::string  src = options.source_dir, csv_dir = options.csv_dir;
+  const unsigned int steps = options.steps;
   try
     {
       std::filesystem::create_directories(csv_dir);

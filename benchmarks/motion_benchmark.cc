@@ -15,6 +15,8 @@
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
 
+#include "benchmark_options.h"
+
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -25,23 +27,12 @@ using namespace lamella;
 int main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
-  std::string  src = ".", csv_dir = "doc/data";
-  unsigned int steps = 50;
-  for (int k = 1; k + 1 < argc; k += 2)
-    {
-      const std::string arg = argv[k];
-      if (arg == "--source-dir")
-        src = argv[k + 1];
-      else if (arg == "--csv-dir")
-        csv_dir = argv[k + 1];
-      else if (arg == "--steps")
-        steps = std::stoul(argv[k + 1]);
-      else
-        {
-          std::cerr << "usage: lamella-motion-benchmark [--source-dir DIR] [--csv-dir DIR] [--steps N]\n";
-          return 1;
-        }
-    }
+  benchmarks::Options options;
+  options.steps = 50;
+  if (!benchmarks::parse_options(argc, argv, "lamella-motion-benchmark", options))
+    return 1;
+  const std::string  src = options.source_dir, csv_dir = options.csv_dir;
+  const unsigned int steps = options.steps;
   const std::string giant = src + "/../shared/meshes/giantBubble.obj";
   if (!std::filesystem::exists(giant))
     {

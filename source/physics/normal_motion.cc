@@ -3,6 +3,7 @@
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 
 #include <lamella/base/errors.h>
+#include <lamella/physics/film_forces.h>
 #include <lamella/physics/normal_motion.h>
 
 #include <chrono>
@@ -119,6 +120,8 @@ namespace lamella
   void NormalMotion::initialize(FilmState &state, double dt)
   {
     spaces = std::make_unique<NormalSpaces>(state);
+    // The topology does not change while the surface moves.
+    component = vertex_components(state.mesh, n_components);
     air    = std::make_unique<AirVolumes>(state);
     initial_volume = air->volumes(state.mesh);
     for (const auto &[region, volume] : requested_volume)
@@ -302,7 +305,7 @@ namespace lamella
           state.normal_velocity[i] += (x[i] - unconstrained[i]) / dt;
       }
     lap("air volume");
-    move_surface(state, x, relax.empty() ? nullptr : &relax);
+    move_surface(state, x, relax.empty() ? nullptr : &relax, &component, n_components);
     lap("move surface");
 
     double       worst = 1;

@@ -92,7 +92,8 @@ namespace lamella
   }
 
   void move_surface(FilmState &state, const std::vector<dealii::Point<3>> &positions,
-                    const std::vector<Tangent> *remap)
+                    const std::vector<Tangent> *remap, const std::vector<unsigned int> *component,
+                    unsigned int n_components)
   {
     SurfaceMesh      &mesh = state.mesh;
     SurfaceFEM       &fem  = *state.fem;
@@ -128,13 +129,16 @@ namespace lamella
         for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
           remapped[i] = (*remap)[i] * at_vertex[i] / (3 * area_before[i]);
       }
-    unsigned int n_components = 0;
-    std::vector<unsigned int> component;
+    std::vector<unsigned int> own_component;
     std::vector<double>       liquid_before;
     if (remap)
       {
-        component     = vertex_components(mesh, n_components);
-        liquid_before = component_masses(state, component, n_components);
+        if (!component)
+          {
+            own_component = vertex_components(mesh, n_components);
+            component     = &own_component;
+          }
+        liquid_before = component_masses(state, *component, n_components);
       }
 
     mesh.vertices = positions;
@@ -166,9 +170,9 @@ namespace lamella
         // h at the relaxed vertex positions, then the exact liquid of each
         // component restored (the remap alone is not conservative).
         state.thickness += remapped;
-        const auto liquid_after = component_masses(state, component, n_components);
+        const auto liquid_after = component_masses(state, *component, n_components);
         for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
-          state.thickness[i] *= liquid_before[component[i]] / liquid_after[component[i]];
+          state.thickness[i] *= liquid_before[(*component)[i]] / liquid_after[(*component)[i]];
       }
   }
 

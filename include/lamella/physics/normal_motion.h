@@ -76,5 +76,8 @@ namespace lamella
     SPDSolver                      solver;
     /// Per unknown: its vertex and the row in the scalar pattern.
     std::vector<unsigned int>      vertex_of;
+    /// Each vertex's connected component, for the liquid kept by relaxation.
+    std::vector<unsigned int>      component;
+    unsigned int                   n_components = 0;
   };
 } // namespace lamella

@@ -37,9 +37,11 @@ namespace lamella
   /// @p remap: an extra tangential displacement of each vertex (mesh
   /// relaxation) over which h is remapped (first order, from the P0
   /// gradients), then restored to the exact liquid volume of each
-  /// connected component.
+  /// connected component (@p component: each vertex's, as
+  /// vertex_components() gives; computed here when not passed).
   void move_surface(FilmState &state, const std::vector<dealii::Point<3>> &positions,
-                    const std::vector<Tangent> *remap = nullptr);
+                    const std::vector<Tangent> *remap = nullptr,
+                    const std::vector<unsigned int> *component = nullptr, unsigned int n_components = 0);
 
   /// Tangential relaxation towards evenly shaped triangles, keeping wires,
   /// Plateau borders and junctions on themselves: a film vertex moves by
