@@ -5,7 +5,9 @@
 //  2. ms per step on icospheres from ~1k to ~1M vertices;
 //  3. error against wall time for every combination (scheme, advection,
 //     solver, resolution) on the draining transient and on solid-body
-//     rotation, for the speed-accuracy chart.
+//     rotation, for the speed-accuracy chart;
+//  4. error against wall time in dt (backward Euler, trapezoidal, TR-BDF2,
+//     upwind flux) on fixed meshes: where the second-order form pays.
 // Release build. Writes CSV into --csv-dir (default doc/data).
 //
 //   lamella-flow-benchmark [--source-dir DIR] [--csv-dir DIR] [--max-vertices N] [--skip PART]
@@ -19,6 +21,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -120,12 +123,20 @@ namespace
     const std::string amplitude = "exp(-G*t/2)*(cos(" + w + "*t)+G/(2*" + w + ")*sin(" + w + "*t))";
     const std::string eq = "H*(L*g/c^2)*exp(-z*g/c^2)/(1-exp(-L*g/c^2))";
     std::cout << "speed against accuracy (draining transient, solid-body rotation):\n";
-    for (const std::string scheme : {"coupled", "split"})
+    // The coupled scheme's options as scheme names of their own.
+    const std::map<std::string, std::vector<std::string>> variants = {
+      {"coupled", {"Film flow/Scheme=coupled"}},
+      {"coupled_trapezoidal", {"Film flow/Scheme=coupled", "Coupled scheme/Time integration=trapezoidal"}},
+      {"coupled_tr_bdf2", {"Film flow/Scheme=coupled", "Coupled scheme/Time integration=tr-bdf2"}},
+      {"coupled_upwind", {"Film flow/Scheme=coupled", "Coupled scheme/Thickness flux=upwind"}},
+      {"split", {"Film flow/Scheme=split"}}};
+    for (const auto &[scheme, variant] : variants)
       for (const std::string advection : {"none", "semi-lagrangian", "bfecc"})
         for (const std::string solver : {"direct", "amg", "cg"})
           for (const unsigned int N : {8u, 16u, 32u, 64u})
             {
-              if ((scheme == "split" && advection == "none") || (scheme == "split" && solver == "cg"))
+              if ((scheme == "split" && advection == "none") || (scheme == "split" && solver == "cg") ||
+                  (scheme == "coupled_upwind" && solver != "direct"))
                 continue;
               // The split scheme's explicit wave step needs dt below ~0.69 h/c.
               const double dt = scheme == "split" ? 0.5 * 0.69 * (0.1 / N) / std::sqrt(0.2943) : 0.1 / (4 * N);
@@ -133,13 +144,15 @@ namespace
               RunSummary s;
               try
                 {
-                  s = run(newton, {"Mesh/Source=rectangle",
-                                                "Mesh/Rectangle/Subdivisions=" + std::to_string(N) + "," + std::to_string(N),
-                                                transient_constants, "Initial conditions/Thickness=" + eq + "+E*" + phi1,
-                                                "Analytic solution/Thickness=" + eq + "+E*" + amplitude + "*" + phi1,
-                                                "Film flow/Damping rate=2", "Film flow/Scheme=" + scheme,
-                                                "Advection/Method=" + advection, "Linear solver/Method=" + solver,
-                                                "Simulation/Time step=" + number(0.1 / steps), "Simulation/End time=0.1"});
+                  auto o = variant;
+                  o.insert(o.end(), {"Mesh/Source=rectangle",
+                                     "Mesh/Rectangle/Subdivisions=" + std::to_string(N) + "," + std::to_string(N),
+                                     transient_constants, "Initial conditions/Thickness=" + eq + "+E*" + phi1,
+                                     "Analytic solution/Thickness=" + eq + "+E*" + amplitude + "*" + phi1,
+                                     "Film flow/Damping rate=2", "Advection/Method=" + advection,
+                                     "Linear solver/Method=" + solver, "Simulation/Time step=" + number(0.1 / steps),
+                                     "Simulation/End time=0.1"});
+                  s = run(newton, o);
                 }
               catch (const NumericalBreakdown &e)
                 {
@@ -171,6 +184,47 @@ namespace
                     << " nm in " << s.wall_time << " s\n";
         }
   }
+  /// Error against cost in time: the exact draining transient (no
+  /// advection, direct solver) on fixed meshes with ever more steps, for
+  /// backward Euler, the trapezoidal rule and the upwind flux. The error
+  /// falls with dt until the mesh's spatial error is reached; where each
+  /// form gets there, and at what wall time, is the chart.
+  void time_tradeoffs(const std::string &src, const std::string &csv_dir)
+  {
+    std::ofstream csv(csv_dir + "/flow_time_tradeoffs.csv");
+    csv << "form,resolution,steps,dt,error_nm,wall_s,ms_per_step\n";
+    const std::string newton = src + "/prm/newton_pattern.prm";
+    const std::string c2 = "(c^2)", a = "(-g/(2*" + c2 + "))", k = "(pi/L)", B = "((-g/" + c2 + "-" + a + ")/" + k + ")";
+    const std::string phi1 = "exp(" + a + "*z)*(cos(" + k + "*z)+" + B + "*sin(" + k + "*z))";
+    const std::string w = "sqrt(" + c2 + "*" + k + "^2+g^2/(4*" + c2 + ")-G^2/4)";
+    const std::string amplitude = "exp(-G*t/2)*(cos(" + w + "*t)+G/(2*" + w + ")*sin(" + w + "*t))";
+    const std::string eq = "H*(L*g/c^2)*exp(-z*g/c^2)/(1-exp(-L*g/c^2))";
+    const std::map<std::string, std::vector<std::string>> forms = {
+      {"backward_euler", {}},
+      {"trapezoidal", {"Coupled scheme/Time integration=trapezoidal"}},
+      {"tr_bdf2", {"Coupled scheme/Time integration=tr-bdf2"}},
+      {"upwind", {"Coupled scheme/Thickness flux=upwind"}}};
+    std::cout << "time integration: error against cost, draining transient to t = 0.5 s:\n";
+    for (const auto &[form, option] : forms)
+      for (const unsigned int N : {16u, 32u, 64u})
+        for (const unsigned int steps : {5u, 10u, 20u, 40u, 80u, 160u, 320u, 640u, 1280u})
+          {
+            auto o = option;
+            o.insert(o.end(), {"Mesh/Source=rectangle",
+                               "Mesh/Rectangle/Subdivisions=" + std::to_string(N) + "," + std::to_string(N),
+                               "Initial conditions/Function constants=H=500, L=0.1, g=9.81, G=2, E=5",
+                               "Initial conditions/Thickness=" + eq + "+E*" + phi1,
+                               "Analytic solution/Thickness=" + eq + "+E*" + amplitude + "*" + phi1,
+                               "Film flow/Damping rate=2", "Advection/Method=none", "Linear solver/Method=direct",
+                               "Simulation/Time step=" + number(0.5 / steps), "Simulation/End time=0.5"});
+            const RunSummary s = run(newton, o);
+            const double ms = 1e3 * s.wall_time / s.steps;
+            csv << form << "," << N << "," << steps << "," << 0.5 / steps << "," << s.final.l2_error_nm << ","
+                << s.wall_time << "," << ms << "\n";
+            std::cout << "  " << form << " N=" << N << " steps=" << steps << ": " << s.final.l2_error_nm
+                      << " nm in " << s.wall_time << " s\n";
+          }
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -193,7 +247,7 @@ int main(int argc, char **argv)
       else
         {
           std::cerr << "usage: lamella-flow-benchmark [--source-dir DIR] [--csv-dir DIR] "
-                       "[--max-vertices N] [--skip giant|icospheres|tradeoffs]\n";
+                       "[--max-vertices N] [--skip giant|icospheres|tradeoffs|time]\n";
           return 1;
         }
     }
@@ -206,6 +260,8 @@ int main(int argc, char **argv)
         icospheres(src, csv_dir, max_vertices);
       if (!skip.count("tradeoffs"))
         tradeoffs(src, csv_dir);
+      if (!skip.count("time"))
+        time_tradeoffs(src, csv_dir);
     }
   catch (const std::exception &e)
     {

@@ -71,7 +71,8 @@ set title "Exact draining transient (first mode, 5 nm): coupled scheme"
 set xlabel "cells per side / steps"
 set ylabel "RMS error [nm]"
 plot "doc/data/draining_transient_space.csv" every ::1 using 1:2 with linespoints lw 2 title "space (dt = 1e-5 s), vs exact", \
-     "doc/data/draining_transient_time.csv" every ::1 using 1:2 with linespoints lw 2 title "time (16x16), vs a 51200-step run", \
+     "doc/data/draining_transient_time.csv" every ::1 using 1:2 with linespoints lw 2 title "time (16x16), backward Euler, vs a 51200-step run", \
+     "doc/data/time_integration_transient.csv" every ::1 using 1:2 with linespoints lw 2 title "time (16x16), trapezoidal, vs a 25600-step run", \
      1000*x**-2 with lines dt 2 lc "gray" title "order 2", \
      15*x**-1 with lines dt 3 lc "gray" title "order 1"
 
@@ -81,7 +82,36 @@ set xlabel "mesh size h [m]"
 set ylabel "dt_{max} [s]"
 set key top left
 plot "doc/data/flow_stability.csv" every ::1 using (0.1/$1):2 with linespoints lw 2 pt 7 title "split (explicit waves): dt ~ h/c", \
-     "doc/data/flow_stability.csv" every ::1 using (0.1/$1):4 with linespoints lw 2 pt 5 title "coupled: set by the flow (positivity), not by h"
+     "doc/data/flow_stability.csv" every ::1 using (0.1/$1):4 with linespoints lw 2 pt 5 title "coupled, backward Euler: set by the flow (positivity), not by h", \
+     "doc/data/flow_stability.csv" every ::1 using (0.1/$1):6 with linespoints lw 2 pt 9 title "coupled, trapezoidal: ~h/c (short waves undamped)", \
+     "doc/data/flow_stability.csv" every ::1 using (0.1/$1):5 with linespoints lw 2 pt 13 title "coupled, TR-BDF2", \
+     "doc/data/flow_stability.csv" every ::1 using (0.1/$1):7 with linespoints lw 2 pt 11 title "coupled, upwind flux: stable at the 10 s cap"
+
+
+set output "doc/time_integration.png"
+set title "Temporal convergence of the coupled step (16x16, vs a 25600-step trapezoidal run)"
+set xlabel "steps"
+set ylabel "RMS difference [nm]"
+set key bottom left
+plot "doc/data/time_integration_transient.csv" every ::1 using 1:2 with linespoints lw 2 pt 7 title "trapezoidal, exact transient", \
+     "doc/data/time_integration_transient.csv" every ::1 using 1:4 with linespoints lw 2 pt 5 title "backward Euler, exact transient", \
+     "doc/data/time_integration_transient.csv" every ::1 using 1:5 with linespoints lw 2 pt 13 title "TR-BDF2, exact transient", \
+     "doc/data/time_integration_nonlinear.csv" every ::1 using 1:2 with linespoints lw 2 pt 9 title "trapezoidal, draining from uniform", \
+     "doc/data/time_integration_nonlinear.csv" every ::1 using 1:5 with linespoints lw 2 pt 15 title "TR-BDF2, draining from uniform", \
+     "doc/data/time_integration_nonlinear.csv" every ::1 using 1:4 with linespoints lw 2 pt 11 title "backward Euler, draining from uniform", \
+     20*x**-2 with lines dt 2 lc "gray" title "order 2", \
+     2*x**-1 with lines dt 3 lc "gray" title "order 1"
+
+set output "doc/tradeoff_time.png"
+set title "Error against cost in time: exact draining transient to t = 0.5 s (direct solver, no advection)"
+set xlabel "wall time [s]"
+set ylabel "RMS error vs exact [nm]"
+set key outside right
+plot for [N in "16 32 64"] "< awk -F, '$1==\"backward_euler\" && $2==".N."' doc/data/flow_time_tradeoffs.csv" using 6:5 with linespoints pt 7 title "backward Euler, ".N."^2", \
+     for [N in "16 32 64"] "< awk -F, '$1==\"trapezoidal\" && $2==".N."' doc/data/flow_time_tradeoffs.csv" using 6:5 with linespoints pt 5 title "trapezoidal, ".N."^2", \
+     for [N in "16 32 64"] "< awk -F, '$1==\"tr_bdf2\" && $2==".N."' doc/data/flow_time_tradeoffs.csv" using 6:5 with linespoints pt 13 title "TR-BDF2, ".N."^2", \
+     for [N in "16 32 64"] "< awk -F, '$1==\"upwind\" && $2==".N."' doc/data/flow_time_tradeoffs.csv" using 6:5 with linespoints pt 9 dt 2 title "upwind flux, ".N."^2"
+set key top right
 
 set output "doc/spurious_velocity.png"
 set title "Velocity left at the draining equilibrium (10 cm vertical film, gamma = 40/s, t = 4 s)"
@@ -103,6 +133,9 @@ set key outside right
 plot "< awk -F, '$1==\"draining\" && $2==\"coupled\" && $4==\"direct\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 7 ps 1.3 title "coupled, direct", \
      "< awk -F, '$1==\"draining\" && $2==\"coupled\" && $4==\"amg\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 5 ps 1.3 title "coupled, AMG", \
      "< awk -F, '$1==\"draining\" && $2==\"coupled\" && $4==\"cg\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 9 ps 1.3 title "coupled, Jacobi-CG", \
+     "< awk -F, '$1==\"draining\" && $2==\"coupled_trapezoidal\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 11 ps 1.3 title "coupled trapezoidal, any solver", \
+     "< awk -F, '$1==\"draining\" && $2==\"coupled_tr_bdf2\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 15 ps 1.3 title "coupled TR-BDF2, any solver", \
+     "< awk -F, '$1==\"draining\" && $2==\"coupled_upwind\"' doc/data/flow_tradeoffs.csv" using 8:7 with points pt 13 ps 1.3 title "coupled upwind flux, direct", \
      "< awk -F, '$1==\"draining\" && $7!=\"nan\"' doc/data/flow_tradeoffs.csv | sort -t, -k8,8g | awk -F, 'NR==1||$7<best{best=$7; print}'" using 8:7 with steps lw 2 lc "black" title "Pareto front"
 set label 1 "split scheme: breaks down (negative thickness at the thin top, t = 0.09 s) on every mesh" at graph 0.02, graph 0.04 font ",9"
 

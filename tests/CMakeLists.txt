@@ -57,7 +57,8 @@ add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.
 add_test(NAME runner_rejects_unknown_case
   COMMAND sh -c "\"$1\" bogus_case > /dev/null; [ $? -ne 0 ]" sh $<TARGET_FILE:test_waves>)
 lamella_test_program(test_flow draining_equilibrium draining_transient mass stability subsonic evaporation
-  strong_drag thin_film solver_tolerance split_wave_velocity rest_state spurious_velocity pressure_form_mass)
+  strong_drag thin_film solver_tolerance split_wave_velocity rest_state spurious_velocity pressure_form_mass
+  second_order_time positivity)
 
 add_executable(test_render render_test.cc)
 target_link_libraries(test_render lamella_core)

@@ -155,6 +155,171 @@ namespace
           p.back(), "~1");
   }
 
+  /// Issue 9 item 2: the trapezoidal coupled step is second order in dt.
+  /// (a) The exact transient (linear regime) on 16x16 against a run with
+  /// many more steps, for both time integrations. (b) Draining from the
+  /// uniform film (nonlinear: h changes by 100 % at the top), where the
+  /// thickness coefficients at the old time would make it first order:
+  /// the midpoint extrapolation keeps it second.
+  void second_order_time()
+  {
+    const double gamma = 2, eps = 5;
+    const auto run = [&](std::vector<std::string> o, unsigned int steps, double end) {
+      o.push_back("Simulation/End time=" + number(end));
+      o.push_back("Simulation/Time step=" + number(end / steps));
+      Simulation sim(newton, draining(16, o));
+      sim.run();
+      return sim.state().thickness;
+    };
+    const Simulation probe(newton, draining(16));
+    const auto      &fem = *probe.state().fem;
+    const auto rms_difference = [&](Vector h, const Vector &reference) {
+      h -= reference;
+      return 1e9 * std::sqrt(fem.mass_matrix().matrix_norm_square(h) / fem.total_area());
+    };
+    const std::vector<std::string> trapezoidal = {"Coupled scheme/Time integration=trapezoidal"};
+    struct Study
+    {
+      std::string              name, csv;
+      std::vector<std::string> overrides;
+      double                   end;
+    };
+    auto linear = transient(gamma, eps);
+    auto nonlinear = std::vector<std::string>{"Film flow/Damping rate=10", "Advection/Method=none",
+                                              "Analytic solution/Thickness="};
+    const std::vector<Study> studies = {
+      {"exact transient (5 nm mode, gamma = 2/s) at t = 0.1 s", "transient", linear, 0.1},
+      {"draining from the uniform film (gamma = 10/s) at t = 0.2 s", "nonlinear", nonlinear, 0.2}};
+    for (const Study &study : studies)
+      {
+        auto with_trapezoidal = study.overrides;
+        with_trapezoidal.insert(with_trapezoidal.end(), trapezoidal.begin(), trapezoidal.end());
+        auto with_bdf = study.overrides;
+        with_bdf.push_back("Coupled scheme/Time integration=tr-bdf2");
+        const Vector reference = run(with_trapezoidal, 25600, study.end);
+        std::vector<double> steps, euler, trapezoid, bdf;
+        for (const unsigned int n_steps : {100u, 200u, 400u, 800u})
+          {
+            steps.push_back(n_steps);
+            euler.push_back(rms_difference(run(study.overrides, n_steps, study.end), reference));
+            trapezoid.push_back(rms_difference(run(with_trapezoidal, n_steps, study.end), reference));
+            bdf.push_back(rms_difference(run(with_bdf, n_steps, study.end), reference));
+          }
+        const auto p = convergence_table("Time integration, " + study.name +
+                                           ", 16x16: RMS difference to a 25600-step trapezoidal run [nm]; "
+                                           "backward euler and tr-bdf2 beside it",
+                                         "time_integration_" + study.csv + ".csv", "steps", steps, trapezoid,
+                                         {{"backward_euler", euler}, {"tr_bdf2", bdf}}, "trapezoidal");
+        const auto q = orders(steps, euler), r = orders(steps, bdf);
+        std::cout << "  backward euler orders: " << q[1] << ", " << q[2] << ", " << q[3] << "; tr-bdf2 orders: " << r[1]
+                  << ", " << r[2] << ", " << r[3] << "\n";
+        for (unsigned int k = 1; k < p.size(); ++k)
+          {
+            const std::string pair = " (" + std::to_string(int(steps[k - 1])) + "->" + std::to_string(int(steps[k])) +
+                                     " steps)";
+            check("trapezoidal: temporal order, " + study.name + pair, p[k] >= 1.9, p[k], ">= 1.9");
+            check("tr-bdf2: temporal order, " + study.name + pair, r[k] >= 1.9, r[k], ">= 1.9");
+          }
+        // (Pre-asymptotic on the nonlinear study: 0.77-0.81 measured.)
+        check("backward euler: first order on the same study (finest pair)", q.back() > 0.7 && q.back() < 1.2,
+              q.back(), "0.7 .. 1.2");
+        check("trapezoidal more accurate than backward euler at 100 steps", trapezoid[0] < 0.2 * euler[0],
+              trapezoid[0] / euler[0], "< 0.2");
+        check("tr-bdf2 more accurate than backward euler at 100 steps", bdf[0] < 0.2 * euler[0], bdf[0] / euler[0],
+              "< 0.2");
+      }
+  }
+
+  /// Issue 9 item 3: the upwind (positivity-preserving) thickness flux.
+  /// Far beyond the centred flux's limit (~0.04 s under gravity, Mach ~1.4)
+  /// the thickness stays >= 0 with the mass per component conserved; a
+  /// film drained to nearly nothing at the top stays non-negative without
+  /// a floor. The centred flux breaks down on the same runs.
+  void positivity()
+  {
+    const std::vector<std::string> upwind = {"Coupled scheme/Thickness flux=upwind"};
+    const auto run = [](const std::string &scene, std::vector<std::string> o, bool flux_upwind) {
+      if (flux_upwind)
+        o.push_back("Coupled scheme/Thickness flux=upwind");
+      Simulation   sim(scene, quiet(o));
+      unsigned int n_components = 0;
+      const auto   component    = vertex_components(sim.state().mesh, n_components);
+      const auto   before       = component_masses(sim.state(), component, n_components);
+      const RunSummary s        = sim.run();
+      const auto   after        = component_masses(sim.state(), component, n_components);
+      double       drift        = 0;
+      for (unsigned int c = 0; c < n_components; ++c)
+        drift = std::max(drift, std::abs(after[c] - before[c]) / before[c]);
+      double lowest = sim.state().thickness[0];
+      for (const double h : sim.state().thickness)
+        lowest = std::min(lowest, h);
+      return std::make_tuple(s, drift, lowest);
+    };
+    // The Newton scene (gmsh frame, semi-Lagrangian advection) stirred, at
+    // 10x (0.4 s) and 25x (1 s) the centred limit, 100 steps each.
+    for (const double dt : {0.4, 1.0})
+      {
+        const std::vector<std::string> o = {"Initial conditions/Velocity=0.05*sin(31.4*z); 0; 0.05*sin(31.4*x)",
+                                            "Simulation/Time step=" + number(dt),
+                                            "Simulation/End time=" + number(100 * dt)};
+        const auto [s, drift, lowest] = run(newton, o, true);
+        const std::string label = "upwind, Newton scene stirred, dt = " + number(dt) + " s";
+        check(label + ": 100 steps", s.steps == 100 && s.status == "completed", s.steps, "100");
+        check(label + ": min h >= 0 [nm]", lowest >= 0, 1e9 * lowest, ">= 0");
+        check(label + ": relative mass drift", drift < 1e-12, drift, "< 1e-12");
+        std::cout << "  " << label << ": thickness " << s.final.min_thickness_nm << ".." << s.final.max_thickness_nm
+                  << " nm, error vs the exponential " << s.final.l2_error_nm << " nm\n";
+        try
+          {
+            run(newton, o, false);
+            check("centred, Newton scene stirred, dt = " + number(dt) + " s: breaks down", false, 0,
+                  "NumericalBreakdown");
+          }
+        catch (const NumericalBreakdown &)
+          {
+            check("centred, Newton scene stirred, dt = " + number(dt) + " s: breaks down (the option matters)",
+                  true, dt, "NumericalBreakdown");
+          }
+      }
+    // Mach 6 on the swirl scene (level 4), where the centred flux breaks
+    // down within 43 steps (test_flow.subsonic).
+    const std::string swirl = std::string(LAMELLA_SOURCE_DIR) + "/prm/sphere_swirl.prm";
+    const auto [s, drift, lowest] =
+      run(swirl, {"Mesh/Icosphere/Refinement level=4", "Initial conditions/Function constants=R=0.05, W=4.6",
+                  "Simulation/End time=3"}, true);
+    const double mach = s.initial.max_speed / std::sqrt(1.0 / 1000);
+    check("upwind, swirl: initial Mach number", mach >= 6, mach, ">= 6");
+    check("upwind, swirl at Mach 6: 300 steps", s.steps == 300, s.steps, "300");
+    check("upwind, swirl at Mach 6: min h >= 0 [nm]", lowest >= 0, 1e9 * lowest, ">= 0");
+    check("upwind, swirl at Mach 6: relative mass drift", drift < 1e-12, drift, "< 1e-12");
+    // Draining at a huge step empties the top of the frame: thickness near
+    // zero there, never below, and no mass added.
+    const auto [t, t_drift, t_lowest] =
+      run(newton, {"Physics/Gravity=0, 0, -98.1", "Simulation/Time step=1", "Simulation/End time=50"}, true);
+    std::cout << "  upwind, 10 g, dt = 1 s: thinnest " << 1e9 * t_lowest << " nm of " << t.final.max_thickness_nm
+              << " nm\n";
+    check("upwind, 10 g, dt = 1 s: top drained below 1 % of the mean thickness, min h >= 0",
+          t_lowest >= 0 && t_lowest < 5e-9, 1e9 * t_lowest, "0 <= h < 5 nm");
+    check("upwind, 10 g, dt = 1 s: relative mass drift", t_drift < 1e-12, t_drift, "< 1e-12");
+
+    // Combinations that would lose positivity are refused, naming the entry.
+    for (const auto &[entry, value] : {std::make_pair("Linear solver/Method", "cg"),
+                                       std::make_pair("Film flow/Mass matrix", "consistent"),
+                                       std::make_pair("Coupled scheme/Time integration", "tr-bdf2")})
+      try
+        {
+          Simulation sim(newton, quiet({"Coupled scheme/Thickness flux=upwind", std::string(entry) + "=" + value}));
+          check(std::string("upwind with ") + entry + " = " + value + ": refused", false, "it ran");
+        }
+      catch (const InputError &e)
+        {
+          const std::string what  = e.what();
+          const std::string named = std::string(entry).substr(std::string(entry).find('/') + 1);
+          check(std::string("upwind with ") + entry + " = " + value + ": one-line error naming the entry",
+                what.find(named) != std::string::npos && what.find('\n') == std::string::npos, what);
+        }
+  }
+
   void mass()
   {
     // 1000 steps of the Newton scene (gmsh mesh, semi-Lagrangian advection).
@@ -186,15 +351,17 @@ namespace
 
   /// Largest dt (up to a cap) for which 200 steps of the draining case stay
   /// finite and in range; beyond it the run stops with a diagnosis.
-  double largest_stable_dt(const std::string &scheme, unsigned int N, double cap, std::string &failure)
+  double largest_stable_dt(const std::string &scheme, unsigned int N, double cap, std::string &failure,
+                           const std::vector<std::string> &option = {})
   {
     const auto stable = [&](double dt) {
       try
         {
-          Simulation sim(newton, draining(N, {"Film flow/Scheme=" + scheme, "Film flow/Check stability limit=false",
-                                              "Initial conditions/Velocity=0.05*sin(31.4*z); 0; 0.05*sin(31.4*x)",
-                                              "Simulation/Time step=" + number(dt),
-                                              "Simulation/End time=" + number(200 * dt)}));
+          auto o = option;
+          o.insert(o.end(), {"Film flow/Scheme=" + scheme, "Film flow/Check stability limit=false",
+                             "Initial conditions/Velocity=0.05*sin(31.4*z); 0; 0.05*sin(31.4*x)",
+                             "Simulation/Time step=" + number(dt), "Simulation/End time=" + number(200 * dt)});
+          Simulation sim(newton, draining(N, o));
           sim.run();
           return true;
         }
@@ -220,17 +387,41 @@ namespace
 
   void stability()
   {
-    std::vector<double> n, split, coupled;
-    std::string         split_failure, coupled_failure;
+    std::vector<double> n, split, coupled, trapezoidal, bdf, upwind;
+    std::string         split_failure, coupled_failure, trapezoidal_failure, bdf_failure, upwind_failure;
     for (const unsigned int N : {8u, 16u, 32u})
       {
         n.push_back(N);
         split.push_back(largest_stable_dt("split", N, 0.1, split_failure));
         coupled.push_back(largest_stable_dt("coupled", N, 0.1, coupled_failure));
+        trapezoidal.push_back(largest_stable_dt("coupled", N, 0.1, trapezoidal_failure,
+                                                {"Coupled scheme/Time integration=trapezoidal"}));
+        bdf.push_back(largest_stable_dt("coupled", N, 0.1, bdf_failure, {"Coupled scheme/Time integration=tr-bdf2"}));
+        // Capped at 10 s: 200 steps of 10 s is 30 min of draining.
+        upwind.push_back(largest_stable_dt("coupled", N, 10, upwind_failure, {"Coupled scheme/Thickness flux=upwind"}));
       }
-    const auto p = convergence_table("Largest stable dt [s] over 200 steps (draining with a stirred start); cap 0.1 s",
+    const auto p = convergence_table("Largest stable dt [s] over 200 steps (draining with a stirred start); cap 0.1 s "
+                                     "(upwind flux: 10 s)",
                                      "flow_stability.csv", "cells_per_side", n, split,
-                                     {{"coupled_dt_max", coupled}}, "split_dt_max");
+                                     {{"coupled_dt_max", coupled},
+                                      {"coupled_trapezoidal_dt_max", trapezoidal},
+                                      {"coupled_tr_bdf2_dt_max", bdf},
+                                      {"coupled_upwind_dt_max", upwind}},
+                                     "split_dt_max");
+    std::cout << "  coupled trapezoidal beyond its limit: " << trapezoidal_failure << "\n";
+    std::cout << "  coupled tr-bdf2 beyond its limit: " << bdf_failure << "\n";
+    // Measured: the trapezoidal rule does not damp short thickness waves,
+    // so its limit shrinks with h (~h/c); TR-BDF2 damps them and its limit
+    // stops shrinking (0.053, 0.018, 0.018 s), below backward Euler's.
+    check("coupled trapezoidal: limit shrinks with h (no damping of short waves)", trapezoidal[2] < 0.5 * trapezoidal[0],
+          trapezoidal[2] / trapezoidal[0], "< 0.5 x the coarse one");
+    check("coupled tr-bdf2: limit does not shrink from 16^2 to 32^2", bdf[2] >= 0.8 * bdf[1], bdf[2] / bdf[1],
+          ">= 0.8");
+    check("coupled tr-bdf2: limit >= 2 x the trapezoidal rule's on 32x32", bdf[2] >= 2 * trapezoidal[2],
+          bdf[2] / trapezoidal[2], ">= 2");
+    for (unsigned int k = 0; k < n.size(); ++k)
+      check("coupled, upwind flux: stable up to the 10 s cap, " + std::to_string(int(n[k])) + "^2 cells",
+            upwind[k] == 10, upwind[k], "10 s (>= 10x the centred flux's " + text(coupled[k]) + " s)");
     std::cout << "  split beyond its limit: " << split_failure << "\n";
     std::cout << "  coupled beyond its limit: " << coupled_failure << "\n";
     check("split: explicit limit shrinks with h (order ~1)", p.back() > 0.7 && p.back() < 1.3, p.back(), "~1");
@@ -575,6 +766,16 @@ namespace
        {"Mesh/Global refinements=1", "Simulation/Time step=0.005", "Simulation/End time=2.5"}}};
     for (const Case &c : cases)
       {
+        for (const std::string integration : {"trapezoidal", "tr-bdf2"})
+          {
+            auto o = c.overrides;
+            o.push_back("Coupled scheme/Time integration=" + integration);
+            const auto second = rest_drift(c.scene, "well-balanced", c.g, o);
+            check("well-balanced at rest, " + integration + ", " + c.name + ": max |u| [m/s]",
+                  second.first <= 1e-12, second.first, "<= 1e-12");
+            check("well-balanced at rest, " + integration + ", " + c.name + ": max |h - h(0)| / max h",
+                  second.second <= 1e-12, second.second, "<= 1e-12");
+          }
         const auto balanced = rest_drift(c.scene, "well-balanced", c.g, c.overrides);
         const auto centred  = rest_drift(c.scene, "centred", c.g, c.overrides);
         std::cout << "  " << c.name << ": centred form max |u| " << centred.first << " m/s, h changed by "
@@ -653,13 +854,21 @@ namespace
   void pressure_form_mass()
   {
     const std::string foam = std::string(LAMELLA_SOURCE_DIR) + "/prm/three_films.prm";
-    for (const std::string form : {"centred", "well-balanced"})
+    const std::vector<std::pair<std::string, std::vector<std::string>>> options = {
+      {"centred", {"Film flow/Pressure form=centred"}},
+      {"well-balanced", {}},
+      {"trapezoidal, centred", {"Film flow/Pressure form=centred", "Coupled scheme/Time integration=trapezoidal"}},
+      {"trapezoidal, well-balanced", {"Coupled scheme/Time integration=trapezoidal"}},
+      {"tr-bdf2, well-balanced", {"Coupled scheme/Time integration=tr-bdf2"}},
+      {"upwind flux", {"Coupled scheme/Thickness flux=upwind"}}};
+    for (const auto &[form, option] : options)
       for (const auto &[name, scene, end, refinements] : {std::make_tuple("Newton scene", newton, 1.0, 0),
                                                           std::make_tuple("three films", foam, 0.5, 1)})
         {
-          Simulation sim(scene, quiet({"Film flow/Pressure form=" + form, "Simulation/Time step=0.001",
-                                       "Simulation/End time=" + number(end),
-                                       "Mesh/Global refinements=" + std::to_string(refinements)}));
+          auto o = option;
+          o.insert(o.end(), {"Simulation/Time step=0.001", "Simulation/End time=" + number(end),
+                             "Mesh/Global refinements=" + std::to_string(refinements)});
+          Simulation sim(scene, quiet(o));
           unsigned int  n_components = 0;
           const auto    component    = vertex_components(sim.state().mesh, n_components);
           const auto    before       = component_masses(sim.state(), component, n_components);
@@ -691,5 +900,7 @@ int main(int argc, char **argv)
                     {"split_wave_velocity", split_wave_velocity},
                     {"rest_state", rest_state},
                     {"spurious_velocity", spurious_velocity},
-                    {"pressure_form_mass", pressure_form_mass}});
+                    {"pressure_form_mass", pressure_form_mass},
+                    {"second_order_time", second_order_time},
+                    {"positivity", positivity}});
 }

@@ -127,7 +127,10 @@ namespace lamella
         state.velocity.swap(advected);
         lap("advection of u");
       }
-    add_body_forces(*state.fem, state.material.gravity, force.get(), state.time, dt, state.velocity);
+    context.velocity_before_forces = state.velocity;
+    // At the step's midpoint: second order for a time-dependent force.
+    add_body_forces(*state.fem, state.material.gravity, force.get(), state.time + 0.5 * dt, dt,
+                    state.velocity);
     if (strong_wires)
       context.wires->apply(state.velocity);
     lap("forces");
@@ -156,9 +159,10 @@ namespace lamella
     const double mach = speed / std::sqrt(state.material.wave_speed_squared());
     std::ostringstream msg;
     msg << "flow before the step: Courant number " << courant << ", Mach number " << mach;
-    if (mach > std::sqrt(2.))
+    // (An implicit upwind flux is limited by neither number.)
+    if (scheme->explicit_flux() && mach > std::sqrt(2.))
       msg << " (supersonic: the explicit thickness flux is unstable above Mach ~1.4)";
-    else if (courant > 0.5)
+    else if (scheme->explicit_flux() && courant > 0.5)
       msg << " (the step moves the film by a cell or more: use a smaller time step)";
     return (note.empty() ? "" : note + "; ") + msg.str();
   }

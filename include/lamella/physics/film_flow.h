@@ -28,6 +28,9 @@ namespace lamella
     /// Pressure force of the coupled scheme: well-balanced (the exponential
     /// rest state exact, add_pressure_balance) or centred (-c^2 G h / h_T).
     bool                                      well_balanced = true;
+    /// u after advection, before this step's forces: the old velocity of
+    /// the trapezoidal rule (state.velocity holds u~ = u + dt f).
+    std::vector<Tangent>                      velocity_before_forces;
   };
 
   /// A thickness/flow scheme (MODEL.md section 3). Given the advected,
@@ -45,6 +48,9 @@ namespace lamella
     virtual void refresh(FilmState &state, double dt, FlowContext &context) { initialize(state, dt, context); }
     virtual void advance(FilmState &state, double dt, FlowContext &context) = 0;
     virtual double stability_limit() const;
+    /// Whether the thickness flux is explicit (then a Courant or Mach
+    /// number explains a breakdown).
+    virtual bool explicit_flux() const { return true; }
   };
 
   /// The "film flow" stage: P0 tangential velocity with body forces and
