@@ -213,6 +213,9 @@ namespace lamella
           for (unsigned int t = 0; t < old.size(); ++t)
             state.velocity[t] = a * state.velocity[t] - b * old[t] + w * forcing[t];
           euler_substep(state, w * dt, midpoint, context, substeps[1]);
+          // The combination conserves mass only up to its own round-off,
+          // which would accumulate (1.7e-13 in 2400 steps): put back.
+          restore_mass(*state.fem, previous, state.thickness, state.report);
         }
       // The scheme has no rate of its own: the rate it reports (VTU
       // thickness_rate, wave energy, the next midpoint) is the step's
@@ -407,6 +410,25 @@ namespace lamella
         if (now[component[i]] > 0)
           state.thickness[i] *= target[component[i]] / now[component[i]];
       state.report.mass_fixup = std::max(state.report.mass_fixup, largest);
+    }
+
+    /// Adds to @p h, per component, the constant that gives it the mass
+    /// of @p reference (a round-off correction, reported).
+    void restore_mass(const SurfaceFEM &fem, const Vector &reference, Vector &h, StepReport &report) const
+    {
+      std::vector<double> excess(n_components, 0.), area(n_components, 0.), mass_of(n_components, 0.);
+      for (unsigned int i = 0; i < fem.n_dofs(); ++i)
+        {
+          const double m = fem.lumped_mass()[i];
+          excess[component[i]] += m * (reference[i] - h[i]);
+          area[component[i]] += m;
+          mass_of[component[i]] += m * reference[i];
+        }
+      for (unsigned int i = 0; i < fem.n_dofs(); ++i)
+        h[i] += excess[component[i]] / area[component[i]];
+      for (unsigned int c = 0; c < n_components; ++c)
+        if (std::abs(mass_of[c]) > 0)
+          report.mass_fixup = std::max(report.mass_fixup, std::abs(excess[c] / mass_of[c]));
     }
 
     /// An iterative solve leaves a residual r; its sum per component is the
