@@ -5,12 +5,6 @@ function(lamella_test_program name)
   target_link_libraries(${name} lamella_core)
   target_compile_definitions(${name} PRIVATE LAMELLA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   deal_ii_setup_target(${name})
-  if(LAMELLA_PRECOMPILED_HEADERS)
-    target_precompile_headers(${name} REUSE_FROM lamella_core)
-    # The library's header was compiled with its own flags: match them.
-    target_compile_definitions(${name} PRIVATE lamella_core_EXPORTS)
-    set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  endif()
   lamella_add_cases(${name} ${ARGN})
 endfunction()
 
