@@ -80,10 +80,10 @@ set output "doc/flow_stability.png"
 set title "Largest stable time step of each flow scheme (draining, stirred start)"
 set xlabel "mesh size h [m]"
 set ylabel "dt_{max} [s]"
-set key top left
-plot "doc/data/flow_stability.csv" every ::1 using (0.1/$1):2 with linespoints lw 2 pt 7 title "split (explicit waves): dt ~ h/c", \
+set key bottom right
+plot "doc/data/flow_stability.csv" every ::1 using (0.1/$1):2 with linespoints lw 2 pt 7 title "split (explicit waves): dt prop. to h/c", \
      "doc/data/flow_stability.csv" every ::1 using (0.1/$1):4 with linespoints lw 2 pt 5 title "coupled, backward Euler: set by the flow (positivity), not by h", \
-     "doc/data/flow_stability.csv" every ::1 using (0.1/$1):6 with linespoints lw 2 pt 9 title "coupled, trapezoidal: ~h/c (short waves undamped)", \
+     "doc/data/flow_stability.csv" every ::1 using (0.1/$1):6 with linespoints lw 2 pt 9 title "coupled, trapezoidal: prop. to h/c (short waves undamped)", \
      "doc/data/flow_stability.csv" every ::1 using (0.1/$1):5 with linespoints lw 2 pt 13 title "coupled, TR-BDF2", \
      "doc/data/flow_stability.csv" every ::1 using (0.1/$1):7 with linespoints lw 2 pt 11 title "coupled, upwind flux: stable at the 10 s cap"
 
@@ -93,6 +93,7 @@ set title "Temporal convergence of the coupled step (16x16, vs a 25600-step trap
 set xlabel "steps"
 set ylabel "RMS difference [nm]"
 set key bottom left
+set format y "10^{%L}"
 plot "doc/data/time_integration_transient.csv" every ::1 using 1:2 with linespoints lw 2 pt 7 title "trapezoidal, exact transient", \
      "doc/data/time_integration_transient.csv" every ::1 using 1:4 with linespoints lw 2 pt 5 title "backward Euler, exact transient", \
      "doc/data/time_integration_transient.csv" every ::1 using 1:5 with linespoints lw 2 pt 13 title "TR-BDF2, exact transient", \
@@ -101,6 +102,7 @@ plot "doc/data/time_integration_transient.csv" every ::1 using 1:2 with linespoi
      "doc/data/time_integration_nonlinear.csv" every ::1 using 1:4 with linespoints lw 2 pt 11 title "backward Euler, draining from uniform", \
      20*x**-2 with lines dt 2 lc "gray" title "order 2", \
      2*x**-1 with lines dt 3 lc "gray" title "order 1"
+set format y "%g"
 
 set output "doc/tradeoff_time.png"
 set title "Error against cost in time: exact draining transient to t = 0.5 s (direct solver, no advection)"
