@@ -112,6 +112,7 @@ namespace lamella
     }
 
     bool explicit_flux() const override { return !upwind; }
+    bool uses_old_velocity() const override { return method != Method::backward_euler; }
 
     void initialize(FilmState &state, double dt, FlowContext &context) override
     {
@@ -215,7 +216,10 @@ namespace lamella
           euler_substep(state, w * dt, midpoint, context, substeps[1]);
           // The combination conserves mass only up to its own round-off,
           // which would accumulate (1.7e-13 in 2400 steps): put back.
-          restore_mass(*state.fem, previous, state.thickness, state.report);
+          for (unsigned int i = 0; i < state.fem->n_dofs(); ++i)
+            rhs[i] = state.fem->lumped_mass()[i] * previous[i];
+          state.report.mass_fixup =
+            std::max(state.report.mass_fixup, conserve_mass(*state.fem, state.thickness));
         }
       // The scheme has no rate of its own: the rate it reports (VTU
       // thickness_rate, wave energy, the next midpoint) is the step's
@@ -412,26 +416,8 @@ namespace lamella
       state.report.mass_fixup = std::max(state.report.mass_fixup, largest);
     }
 
-    /// Adds to @p h, per component, the constant that gives it the mass
-    /// of @p reference (a round-off correction, reported).
-    void restore_mass(const SurfaceFEM &fem, const Vector &reference, Vector &h, StepReport &report) const
-    {
-      std::vector<double> excess(n_components, 0.), area(n_components, 0.), mass_of(n_components, 0.);
-      for (unsigned int i = 0; i < fem.n_dofs(); ++i)
-        {
-          const double m = fem.lumped_mass()[i];
-          excess[component[i]] += m * (reference[i] - h[i]);
-          area[component[i]] += m;
-          mass_of[component[i]] += m * reference[i];
-        }
-      for (unsigned int i = 0; i < fem.n_dofs(); ++i)
-        h[i] += excess[component[i]] / area[component[i]];
-      for (unsigned int c = 0; c < n_components; ++c)
-        if (std::abs(mass_of[c]) > 0)
-          report.mass_fixup = std::max(report.mass_fixup, std::abs(excess[c] / mass_of[c]));
-    }
-
-    /// An iterative solve leaves a residual r; its sum per component is the
+    /// Puts back, per component, the mass by which h falls short of
+    /// 1^T rhs. An iterative solve leaves a residual r; its sum per component is the
     /// mass it would create. Since A 1_c = M 1_c (K 1_c = 0), adding
     /// (1_c^T r / 1_c^T M 1_c) 1_c removes it exactly. With the tolerance
     /// relative to the step's change this is a round-off correction; its

@@ -127,7 +127,8 @@ namespace lamella
         state.velocity.swap(advected);
         lap("advection of u");
       }
-    context.velocity_before_forces = state.velocity;
+    if (scheme->uses_old_velocity())
+      context.velocity_before_forces = state.velocity;
     // At the step's midpoint: second order for a time-dependent force.
     add_body_forces(*state.fem, state.material.gravity, force.get(), state.time + 0.5 * dt, dt,
                     state.velocity);

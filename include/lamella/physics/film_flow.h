@@ -51,6 +51,8 @@ namespace lamella
     /// Whether the thickness flux is explicit (then a Courant or Mach
     /// number explains a breakdown).
     virtual bool explicit_flux() const { return true; }
+    /// Whether advance() reads FlowContext::velocity_before_forces.
+    virtual bool uses_old_velocity() const { return false; }
   };
 
   /// The "film flow" stage: P0 tangential velocity with body forces and
