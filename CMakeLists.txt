@@ -28,9 +28,13 @@ target_link_libraries(lamella_core embree PNG::PNG ${GMSH_LIBRARY})
 deal_ii_setup_target(lamella_core)
 
 # The FE core (base, mesh, fem) once more against deal.II's debug build
-# (assertions on), for its unit tests. Only those sources: deal.II compiles
-# slowly and the rest is exercised by the Release tests.
-option(LAMELLA_DEBUG_TESTS "Also build the FE unit tests against deal.II's debug library" ON)
+# (assertions on), for its unit tests and the mesh readers' fuzz
+# regressions. Only those sources: deal.II compiles slowly and the rest is
+# exercised by the Release tests. Unless a whole build is instrumented
+# already (LAMELLA_SANITIZE, LAMELLA_FUZZ), this twin is also built with
+# AddressSanitizer and UBSan: the sanitizer subset every tools/run test (and
+# so CI) runs (doc/reliability.md, "Sanitizers").
+option(LAMELLA_DEBUG_TESTS "Also build the FE core and the mesh readers against deal.II's debug library, with the sanitizers, for their tests" ON)
 if(LAMELLA_DEBUG_TESTS)
   file(GLOB LAMELLA_CORE_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_SOURCE_DIR}/source/base/*.cc ${CMAKE_SOURCE_DIR}/source/mesh/*.cc
@@ -40,6 +44,27 @@ if(LAMELLA_DEBUG_TESTS)
   target_include_directories(lamella_core_debug SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
   target_link_libraries(lamella_core_debug ${GMSH_LIBRARY})
   deal_ii_setup_target(lamella_core_debug DEBUG)
+endif()
+
+# Unity build (doc/reliability.md, "A clean build"): the libraries' files
+# are compiled a folder at a time, one translation unit per module folder,
+# so the precompiled deal.II headers (~0.7 GB) are loaded 8 times instead of
+# 41 and shared templates are instantiated once per folder. Files of one
+# folder therefore share their anonymous namespaces: a helper name must be
+# unique in its folder (the compiler says "redefinition" otherwise). Turn
+# it off for quick rebuilds of a single file while developing.
+option(LAMELLA_UNITY_BUILD "Compile the library one module folder per translation unit" ON)
+if(LAMELLA_UNITY_BUILD)
+  foreach(library lamella_core lamella_core_debug)
+    if(TARGET ${library})
+      set_target_properties(${library} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+    endif()
+  endforeach()
+  foreach(file ${LAMELLA_SOURCES})
+    get_filename_component(folder ${file} DIRECTORY)
+    get_filename_component(folder ${folder} NAME)
+    set_source_files_properties(${file} PROPERTIES UNITY_GROUP ${folder})
+  endforeach()
 endif()
 
 add_executable(lamella source/app/main.cc)
@@ -57,45 +82,75 @@ foreach(bench wave_benchmark:lamella-benchmark flow_benchmark:lamella-flow-bench
   deal_ii_setup_target(${target})
 endforeach()
 
-enable_testing()
-add_subdirectory(tests)
-
 # --- Reliability switches (doc/reliability.md) -------------------------------
 # Applied to every project target at the end, so they hold for targets added
 # anywhere above.
 option(LAMELLA_WERROR "Treat compiler warnings in the project's own files as errors (tools/run test, CI)" OFF)
 # Files with known warnings that are being fixed: they still only warn.
-# Remove a file from the list once it compiles cleanly.
-set(LAMELLA_WERROR_EXEMPT source/mesh/generators.cc source/mesh/bubble_cluster.cc tests/test_fem.cc)
+# Remove a file from the list once it compiles cleanly (all do now). A
+# library file listed here leaves its unity translation unit.
+set(LAMELLA_WERROR_EXEMPT)
 option(LAMELLA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (tools/run sanitize)" OFF)
 option(LAMELLA_FUZZ "Also build the libFuzzer harnesses; needs clang (tools/run fuzz)" OFF)
+set(LAMELLA_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+if(LAMELLA_DEBUG_TESTS AND NOT LAMELLA_SANITIZE AND NOT LAMELLA_FUZZ)
+  set(LAMELLA_DEBUG_SANITIZE ON)
+else()
+  set(LAMELLA_DEBUG_SANITIZE OFF)
+endif()
 
+# LeakSanitizer can name (and so suppress, tools/lsan.supp) only libraries
+# still loaded at exit, and Open MPI unloads its components in
+# MPI_Finalize: this LD_PRELOAD shim makes dlclose a no-op. It is never
+# instrumented (it is loaded into the test scripts' shells too).
+add_library(lamella_keep_loaded SHARED tools/keep_loaded.cc)
+# The environment of a test run under the sanitizers (the shim comes before
+# the ASan runtime, hence verify_asan_link_order=0).
+set(LAMELLA_SANITIZER_ENVIRONMENT
+  "LD_PRELOAD=$<TARGET_FILE:lamella_keep_loaded>"
+  "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=0:verify_asan_link_order=0"
+  "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tools/lsan.supp:print_suppressions=0"
+  "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+
+# The debug twin and the programs built on it are built with the
+# sanitizers, and their tests run with the sanitizers' environment, when
+# LAMELLA_DEBUG_SANITIZE is on.
+function(lamella_debug_sanitize target)
+  if(LAMELLA_DEBUG_SANITIZE)
+    target_compile_options(${target} PRIVATE ${LAMELLA_SANITIZER_FLAGS} -Wno-maybe-uninitialized)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+function(lamella_debug_sanitize_test test)
+  if(LAMELLA_DEBUG_SANITIZE)
+    set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT ${LAMELLA_SANITIZER_ENVIRONMENT})
+  endif()
+endfunction()
+if(TARGET lamella_core_debug)
+  lamella_debug_sanitize(lamella_core_debug)
+endif()
+
+enable_testing()
+add_subdirectory(tests)
 add_subdirectory(fuzz)
 
-# The deal.II headers nearly every file of the libraries includes, parsed
-# once per library instead of once per file (doc/reliability.md: build time).
-option(LAMELLA_PRECOMPILED_HEADERS "Precompile the deal.II headers the libraries use most" ON)
+# The deal.II headers nearly every file of the library includes, parsed
+# once for the library and the ~20 programs built on it instead of once per
+# file (doc/reliability.md, "A clean build"). Not for the debug twin: its 3
+# unity files parse the headers faster than its header would be made
+# (measured 103 s CPU without, 87 + 39 s with).
+option(LAMELLA_PRECOMPILED_HEADERS "Precompile the deal.II headers the library uses most" ON)
 if(LAMELLA_PRECOMPILED_HEADERS)
-  set(LAMELLA_PCH_HEADERS
+  target_precompile_headers(lamella_core PRIVATE
     <deal.II/base/function_parser.h> <deal.II/base/parameter_handler.h> <deal.II/base/tensor.h>
     <deal.II/dofs/dof_handler.h> <deal.II/fe/fe_simplex_p.h> <deal.II/fe/mapping_fe.h>
     <deal.II/grid/tria.h> <deal.II/lac/sparse_matrix.h> <deal.II/lac/vector.h>
     <deal.II/lac/sparse_direct.h> <deal.II/lac/trilinos_precondition.h>)
-  foreach(library lamella_core lamella_core_debug)
-    if(TARGET ${library})
-      target_precompile_headers(${library} PRIVATE ${LAMELLA_PCH_HEADERS})
-    endif()
-  endforeach()
   # ccache caches files built with a precompiled header only when told to.
   if(CCACHE_PROGRAM)
     set_property(TARGET lamella_core PROPERTY CXX_COMPILER_LAUNCHER
       ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
       ${CCACHE_PROGRAM})
-    if(TARGET lamella_core_debug)
-      set_property(TARGET lamella_core_debug PROPERTY CXX_COMPILER_LAUNCHER
-        ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
-        ${CCACHE_PROGRAM})
-    endif()
   endif()
 endif()
 
@@ -131,14 +186,14 @@ if(LAMELLA_PRECOMPILED_HEADERS)
   endforeach()
 endif()
 
+list(REMOVE_ITEM LAMELLA_TARGETS lamella_keep_loaded)
 foreach(target ${LAMELLA_TARGETS})
   if(LAMELLA_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(LAMELLA_SANITIZE)
     # GCC documents false -Wmaybe-uninitialized under the sanitizers.
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                             -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
+    target_compile_options(${target} PRIVATE ${LAMELLA_SANITIZER_FLAGS} -Wno-maybe-uninitialized)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
   if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")

@@ -25,13 +25,19 @@ endfunction()
 lamella_test_program(test_fem identities volumes mean_curvature generators readers
   foam_operators foam_volumes foam_validation)
 
-# The FE core's unit tests once more with deal.II's assertions on.
+# The FE core's unit tests once more with deal.II's assertions on and
+# under AddressSanitizer and UBSan (LAMELLA_DEBUG_SANITIZE).
 if(LAMELLA_DEBUG_TESTS)
   add_executable(test_fem.debug test_fem.cc)
   target_link_libraries(test_fem.debug lamella_core_debug)
   target_compile_definitions(test_fem.debug PRIVATE LAMELLA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   deal_ii_setup_target(test_fem.debug DEBUG)
-  lamella_add_cases(test_fem.debug identities generators readers foam_operators foam_validation)
+  lamella_debug_sanitize(test_fem.debug)
+  set(cases identities generators readers foam_operators foam_validation)
+  lamella_add_cases(test_fem.debug ${cases})
+  foreach(case ${cases})
+    lamella_debug_sanitize_test(test_fem.debug.${case})
+  endforeach()
 endif()
 lamella_test_program(test_waves square_space square_fixed_wires sphere_space temporal_order stability energy_and_mass)
 
@@ -71,3 +77,16 @@ lamella_test_program(test_foam junction_constant junction_split junction_blob fo
   fill_from_junction continuity foam_waves foam_solvers)
 lamella_test_program(test_output thickness_rate hdf5_velocity)
 lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble weight)
+
+# A fresh build directory has no timing history: CTest is told which tests
+# are long (seconds, measured with ctest -j2) so that it starts them first
+# and no long test is left running alone at the end.
+foreach(entry test_motion.catenoid:78 test_motion.oscillation:77 cli:74 kill_resume:47 study:38
+              test_motion.double_bubble:35 test_motion.volume_and_mass:34 test_foam.continuity:31
+              test_flow.rest_state:19 interruption:18 test_motion.stability_map:17 full_disk:16
+              test_flow.stability:16 test_foam.three_films_equilibrium:15 test_foam.foam_mass:15)
+  string(REPLACE ":" ";" pair ${entry})
+  list(GET pair 0 test)
+  list(GET pair 1 seconds)
+  set_tests_properties(${test} PROPERTIES COST ${seconds})
+endforeach()

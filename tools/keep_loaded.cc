@@ -7,6 +7,6 @@
 // globals are gone), and the allocation stacks name an "<unknown module>",
 // so tools/lsan.supp cannot match them: every program that calls
 // MPI_InitFinalize ended in a LeakSanitizer report of ~3,300 allocations
-// that are not lamella's. Built by tools/run, not by CMake, so that it is
-// not instrumented (it is also loaded into the shells the tests run).
+// that are not lamella's. CMake builds it (lamella_keep_loaded) without
+// the sanitizers: it is also loaded into the shells the tests run.
 extern "C" int dlclose(void *) { return 0; }

@@ -6,16 +6,6 @@ namespace lamella
 {
   namespace
   {
-    /// Q = M * Q, both row-major 2x2.
-    void multiply_from_left(const SurfaceTracer::Transport &M, SurfaceTracer::Transport &Q)
-    {
-      const double q0 = Q[0], q1 = Q[1], q2 = Q[2], q3 = Q[3];
-      Q[0]            = M[0] * q0 + M[1] * q2;
-      Q[1]            = M[0] * q1 + M[1] * q3;
-      Q[2]            = M[2] * q0 + M[3] * q2;
-      Q[3]            = M[2] * q1 + M[3] * q3;
-    }
-
     /// A film a path may branch into, with its (positive) flux.
     struct Candidate
     {
@@ -159,7 +149,7 @@ namespace lamella
             next.barycentric[k] = location.barycentric[k2];
         const Transport R = tracer->unfolding(location.triangle, w.edge, found[c].triangle, found[c].edge);
         Transport       Q = transport;
-        multiply_from_left(R, Q);
+        SurfaceTracer::multiply_from_left(R, Q);
         walk(next, found[c].edge, R[0] * w.rest[0] + R[1] * w.rest[1], R[2] * w.rest[0] + R[3] * w.rest[1], Q,
              weight * found[c].flux / total, backward, depth + 1, alive, paths, summary);
       }

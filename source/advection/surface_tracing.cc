@@ -29,16 +29,6 @@ namespace lamella
       return v[0] == vertex ? 0 : (v[1] == vertex ? 1 : 2);
     }
 
-    /// Transport = M * Transport, both row-major 2x2.
-    inline void multiply_from_left(const SurfaceTracer::Transport &M, SurfaceTracer::Transport &Q)
-    {
-      const double q0 = Q[0], q1 = Q[1], q2 = Q[2], q3 = Q[3];
-      Q[0] = M[0] * q0 + M[1] * q2;
-      Q[1] = M[0] * q1 + M[1] * q3;
-      Q[2] = M[2] * q0 + M[3] * q2;
-      Q[3] = M[2] * q1 + M[3] * q3;
-    }
-
     /// Barycentric coordinates clamped to >= 0 and renormalised.
     inline void clamp_barycentric(double l0, double l1, double l2, std::array<double, 3> &out)
     {

@@ -65,4 +65,18 @@ namespace lamella
     error = collapse_whitespace(error);
     return error.empty() ? fallback : error;
   }
+
+  std::unordered_map<std::size_t, unsigned int> GmshSession::append_nodes(std::vector<dealii::Point<3>> &vertices)
+  {
+    std::vector<std::size_t> tags;
+    std::vector<double>      x, parametric;
+    gmsh::model::mesh::getNodes(tags, x, parametric);
+    std::unordered_map<std::size_t, unsigned int> index;
+    for (unsigned int i = 0; i < tags.size(); ++i)
+      {
+        index[tags[i]] = vertices.size();
+        vertices.emplace_back(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+      }
+    return index;
+  }
 } // namespace lamella

@@ -177,18 +177,8 @@ namespace lamella
       if (const std::string error = GmshSession::generate(2); !error.empty())
         throw InputError(file_name + ": gmsh could not mesh it: " + error);
 
-    SurfaceMesh                                    mesh;
-    std::unordered_map<std::size_t, unsigned int> index;
-    {
-      std::vector<std::size_t> tags;
-      std::vector<double>      coordinates, parametric;
-      gmsh::model::mesh::getNodes(tags, coordinates, parametric);
-      for (unsigned int i = 0; i < tags.size(); ++i)
-        {
-          index[tags[i]] = mesh.vertices.size();
-          mesh.vertices.emplace_back(coordinates[3 * i], coordinates[3 * i + 1], coordinates[3 * i + 2]);
-        }
-    }
+    SurfaceMesh                                         mesh;
+    const std::unordered_map<std::size_t, unsigned int> index = GmshSession::append_nodes(mesh.vertices);
     const auto vertex = [&](std::size_t tag) {
       const auto it = index.find(tag);
       if (it == index.end())

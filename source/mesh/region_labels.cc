@@ -9,11 +9,6 @@ namespace lamella
 {
   namespace
   {
-    std::string edge_name(unsigned int a, unsigned int b)
-    {
-      return "edge (" + std::to_string(a + 1) + ", " + std::to_string(b + 1) + ")";
-    }
-
     /// One triangle around an edge (a, b): its angle about the edge and the
     /// regions on its side towards larger angles and towards smaller ones.
     struct Fin

@@ -12,13 +12,13 @@
 
 namespace lamella
 {
+  std::string edge_name(unsigned int a, unsigned int b)
+  {
+    return "edge (" + std::to_string(a + 1) + ", " + std::to_string(b + 1) + ")";
+  }
+
   namespace
   {
-    std::string edge_name(unsigned int a, unsigned int b)
-    {
-      return "edge (" + std::to_string(a + 1) + ", " + std::to_string(b + 1) + ")";
-    }
-
     bool has_directed_edge(const std::array<unsigned int, 3> &tri, unsigned int a, unsigned int b)
     {
       for (unsigned int k = 0; k < 3; ++k)

@@ -1,3 +1,4 @@
+#include <deal.II/base/numbers.h>
 #include <deal.II/base/parallel.h>
 #include <deal.II/base/patterns.h>
 #include <deal.II/base/utilities.h>
@@ -21,7 +22,6 @@ namespace lamella::render
   {
     using Vector = dealii::Tensor<1, 3>;
 
-    constexpr double       pi        = 3.14159265358979323846;
     constexpr unsigned int max_pixels = 8192; // per side
 
     // The interference table in true reflectance: FilmOptics::exposure = 1
@@ -106,7 +106,7 @@ namespace lamella::render
         right   = dealii::cross_product_3d(forward, sky_up);
         right /= right.norm();
         down        = dealii::cross_product_3d(forward, right);
-        half_height = std::tan(0.5 * c.field_of_view_degrees * pi / 180.0);
+        half_height = std::tan(0.5 * c.field_of_view_degrees * dealii::numbers::PI / 180.0);
         half_width  = half_height * double(c.width) / double(c.height);
       }
 

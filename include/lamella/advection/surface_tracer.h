@@ -38,6 +38,16 @@ namespace lamella
     using Transport = std::array<double, 4>;
     static constexpr Transport identity{{1, 0, 0, 1}};
 
+    /// Q = M * Q: a transport followed by another.
+    static void multiply_from_left(const Transport &M, Transport &Q)
+    {
+      const double q0 = Q[0], q1 = Q[1], q2 = Q[2], q3 = Q[3];
+      Q[0]            = M[0] * q0 + M[1] * q2;
+      Q[1]            = M[0] * q1 + M[1] * q3;
+      Q[2]            = M[2] * q0 + M[3] * q2;
+      Q[3]            = M[2] * q1 + M[3] * q3;
+    }
+
     /// How a walk ended.
     struct Walk
     {

@@ -1,6 +1,11 @@
 #pragma once
 
+#include <deal.II/base/point.h>
+
+#include <cstddef>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 namespace lamella
 {
@@ -22,5 +27,9 @@ namespace lamella
     /// where an exception would terminate the program, so errors are not
     /// thrown there but read from the log: an empty string means success.
     static std::string generate(int dim);
+
+    /// Appends the meshed model's nodes to @p vertices; returns each node
+    /// tag's index there.
+    static std::unordered_map<std::size_t, unsigned int> append_nodes(std::vector<dealii::Point<3>> &vertices);
   };
 } // namespace lamella

@@ -63,6 +63,10 @@ namespace lamella
     unsigned int find(unsigned int a, unsigned int b) const;
   };
 
+  /// How errors name the edge between vertices a and b: "edge (a, b)",
+  /// numbered from 1 as in the mesh file.
+  std::string edge_name(unsigned int a, unsigned int b);
+
   /// Checks indices, finiteness, degenerate and duplicate triangles, drops
   /// unused vertices, names unnamed boundary edges (wires) and orients the
   /// mesh. Unlabelled: each connected component consistently, closed ones
