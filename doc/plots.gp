@@ -208,3 +208,28 @@ plot "doc/data/motion_stability_limit.csv" using (2**(2-$1)*sqrt($3/500)):4 with
      0.000425943*x with lines dt 2 lc "gray" title "proportional"
 unset logscale
 set termoption enhanced
+
+# The 10^5-step long run (benchmarks/long_run.cc, tools/run long-run).
+set output "doc/long_run.png"
+set terminal pngcairo size 900,900 font "DejaVu Sans,11"
+set multiplot layout 3,1 title "Sphere swirl, 40,962 vertices, 10^5 steps of 10 ms (tools/run long-run)"
+unset title
+unset logscale
+set grid
+set xlabel "step"
+set xrange [0:100000]
+set key top left
+set logscale y
+set ylabel "|relative mass drift|"
+plot "doc/data/long_run.csv" every ::2 using 1:(abs($3)) with linespoints pt 7 ps 0.5 lw 1 title "film mass", \
+     1e-12 with lines dt 2 lc "gray" title "test bound 1e-12"
+unset logscale y
+set ylabel "memory [MB]"
+set yrange [0:*]
+plot "doc/data/long_run.csv" every ::1 using 1:9 with lines lw 2 title "resident", \
+     "doc/data/long_run.csv" every ::1 using 1:10 with lines lw 2 dt 2 title "peak"
+set ylabel "wall time per step [ms]"
+plot "doc/data/long_run.csv" every ::2 using 1:11 with linespoints pt 7 ps 0.5 lw 1 title "mean over each 1,000 steps (2 threads; other work shared the cores at times)"
+set autoscale xy
+unset multiplot
+set terminal pngcairo size 900,600 font "DejaVu Sans,11"
