@@ -113,17 +113,25 @@ set(LAMELLA_SANITIZER_ENVIRONMENT
   "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 
 # The debug twin and the programs built on it are built with the
-# sanitizers, and their tests run with the sanitizers' environment, when
-# LAMELLA_DEBUG_SANITIZE is on.
+# sanitizers when LAMELLA_DEBUG_SANITIZE is on.
 function(lamella_debug_sanitize target)
   if(LAMELLA_DEBUG_SANITIZE)
     target_compile_options(${target} PRIVATE ${LAMELLA_SANITIZER_FLAGS} -Wno-maybe-uninitialized)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()
-function(lamella_debug_sanitize_test test)
-  if(LAMELLA_DEBUG_SANITIZE)
-    set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT ${LAMELLA_SANITIZER_ENVIRONMENT})
+# Called at the end of a directory's tests: the tests of sanitized programs
+# run with the sanitizers' environment. Those named (the debug twin's) with
+# LAMELLA_DEBUG_SANITIZE; with LAMELLA_SANITIZE every test of the directory.
+function(lamella_sanitizer_environment)
+  set(tests ${ARGN})
+  if(LAMELLA_SANITIZE)
+    get_property(tests DIRECTORY PROPERTY TESTS)
+  elseif(NOT LAMELLA_DEBUG_SANITIZE)
+    return()
+  endif()
+  if(tests)
+    set_property(TEST ${tests} APPEND PROPERTY ENVIRONMENT ${LAMELLA_SANITIZER_ENVIRONMENT})
   endif()
 endfunction()
 if(TARGET lamella_core_debug)

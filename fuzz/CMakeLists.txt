@@ -26,9 +26,10 @@ foreach(harness ${LAMELLA_FUZZ_HARNESSES})
     COMMAND fuzz_replay_${harness} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${harness}
             ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${harness})
   if(debug_twin)
-    lamella_debug_sanitize_test(fuzz_regressions.${harness})
+    list(APPEND sanitized fuzz_regressions.${harness})
   endif()
 endforeach()
+lamella_sanitizer_environment(${sanitized})
 
 if(LAMELLA_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
