@@ -11,7 +11,9 @@
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
 #include <lamella/mesh/region_labels.h>
+#include <lamella/mesh/generators.h>
 #include <lamella/physics/normal_motion.h>
+#include <lamella/physics/surface_motion.h>
 
 #include "test_support.h"
 
@@ -19,6 +21,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <random>
 #include <set>
 
 using namespace lamella;
@@ -564,6 +567,213 @@ namespace
           relation_error[1] / relation_error[0], "< 1");
   }
 
+  /// A film of @p mesh at rest: thickness @p h(x) [m], no velocity.
+  FilmState film_at_rest(const SurfaceMesh &mesh, const std::function<double(const dealii::Point<3> &)> &h)
+  {
+    FilmState state;
+    state.mesh = mesh;
+    state.fem  = std::make_unique<SurfaceFEM>(state.mesh);
+    state.thickness.reinit(mesh.n_vertices());
+    state.thickness_rate.reinit(mesh.n_vertices());
+    for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
+      state.thickness[i] = h(mesh.vertices[i]);
+    state.velocity.assign(mesh.n_triangles(), Tangent());
+    return state;
+  }
+
+  /// @p steps slides of the mesh by tangential relaxation alone (no motion
+  /// of the film), as normal motion applies them; @p observe after each.
+  void slide(FilmState &state, double fraction, unsigned int steps, bool remap = true,
+             const std::function<void(const FilmState &)> &observe = {})
+  {
+    const VertexStars stars(state.mesh);
+    for (unsigned int k = 0; k < steps; ++k)
+      {
+        const NormalSpaces spaces(state);
+        const auto         d = tangential_relaxation(state, spaces, fraction);
+        if (remap)
+          move_surface(state, state.mesh.vertices, &d, nullptr, 0, &stars);
+        else
+          {
+            // The slide taken as a motion of the film (the defect this
+            // guards): h scaled by the slid areas, not re-sampled.
+            auto x = state.mesh.vertices;
+            for (unsigned int i = 0; i < x.size(); ++i)
+              x[i] += d[i];
+            move_surface(state, x);
+          }
+        if (observe)
+          observe(state);
+      }
+  }
+
+  double relative_spread(const Vector &h)
+  {
+    const auto [lo, hi] = std::minmax_element(h.begin(), h.end());
+    return (*hi - *lo) / *lo;
+  }
+
+  /// Tangential relaxation moves the mesh along the film, not the film:
+  /// the thickness is re-sampled, never stretched. A uniform h stays
+  /// uniform under any relaxation, on a flat film, a sphere and three
+  /// films at a Plateau border (whose vertices slide along it); a linear h
+  /// on a flat film stays the same linear function at the slid vertices;
+  /// a smooth bump is re-sampled to second order; liquid per component is
+  /// exact. Then the same through the stage, as a user runs it: a flat
+  /// jiggled film and a bubble at rest keep their thickness.
+  void relaxation_slide()
+  {
+    const double h0 = 500e-9;
+    // Jiggled flat rectangle (irregular triangles for relaxation to even out).
+    std::mt19937 random(5);
+    std::uniform_real_distribution<double> u(-0.35, 0.35);
+    const unsigned int n = 16;
+    SurfaceMesh flat = rectangle({0, 0, 0}, Tangent{{0.1, 0, 0}}, Tangent{{0, 0.1, 0}}, n, n, {{1, 1, 1, 1}});
+    for (unsigned int j = 1; j < n; ++j)
+      for (unsigned int i = 1; i < n; ++i)
+        {
+          flat.vertices[j * (n + 1) + i][0] += u(random) * 0.1 / n;
+          flat.vertices[j * (n + 1) + i][1] += u(random) * 0.1 / n;
+        }
+    SurfaceMesh sphere = icosphere({0, 0, 0}, 0.02, 8);
+    for (auto &x : sphere.vertices)
+      {
+        for (unsigned int d = 0; d < 3; ++d)
+          x[d] += u(random) * 0.02 / 40;
+        x = dealii::Point<3>(0.02 * (x / x.norm()));
+      }
+    SurfaceMesh fan = film_fan({0, 0, 0}, Tangent{{0, 0, 0.05}}, {0, 2.0, 4.2}, 0.04, 8, 10);
+    for (auto &x : fan.vertices)
+      if (x[2] > 1e-9 && x[2] < 0.05 - 1e-9)
+        x[2] += u(random) * 0.05 / 25; // border and films: uneven spacing along the border
+    validate_and_orient(flat, "jiggled square");
+    validate_and_orient(sphere, "jiggled sphere");
+    validate_and_orient(fan, "three films");
+    for (const auto &[name, mesh] : std::vector<std::pair<std::string, const SurfaceMesh *>>{
+           {"flat film", &flat}, {"sphere", &sphere}, {"three films at a border", &fan}})
+      for (const double fraction : {0.05, 0.5, 1.0})
+        {
+          FilmState state = film_at_rest(*mesh, [&](const dealii::Point<3> &) { return h0; });
+          // A uniform flow on the flat film: the slid mesh samples the same.
+          const Tangent u0{{0.01, -0.02, 0}};
+          if (mesh == &flat)
+            state.velocity.assign(flat.n_triangles(), u0);
+          double    moved = 0;
+          const auto start = state.mesh.vertices;
+          slide(state, fraction, 200);
+          if (mesh == &flat)
+            {
+              double du = 0;
+              for (const auto &v : state.velocity)
+                du = std::max(du, (v - u0).norm() / u0.norm());
+              check("flat film, uniform velocity, relaxation " + text(fraction) + ": largest relative change", du <= 1e-12,
+                    du, "<= 1e-12");
+            }
+          for (unsigned int i = 0; i < start.size(); ++i)
+            moved = std::max(moved, (state.mesh.vertices[i] - start[i]).norm());
+          check(name + ", uniform h, relaxation " + text(fraction) + ", 200 slides (vertices moved up to " +
+                  text(moved * 1e3) + " mm): relative spread of h",
+                relative_spread(state.thickness) <= 1e-12 && moved > 1e-4, relative_spread(state.thickness),
+                "<= 1e-12 (before the fix: 439.7..541.0 nm on the flat film at 0.05)");
+        }
+
+    // Linear h on the flat film, and a smooth bump: the re-sampled field
+    // against the exact one at the slid vertices, with the remap and
+    // without it (h left at the values of where the vertices were).
+    const auto linear = [&](const dealii::Point<3> &x) { return h0 * (1 + 2 * x[0] + 3 * x[1]); };
+    const auto bump   = [&](const dealii::Point<3> &x) {
+      return h0 * (1 + 0.5 * std::exp(-((x[0] - 0.05) * (x[0] - 0.05) + (x[1] - 0.05) * (x[1] - 0.05)) / 4e-4));
+    };
+    const auto error = [](const FilmState &s, const std::function<double(const dealii::Point<3> &)> &f) {
+      double e = 0;
+      for (unsigned int i = 0; i < s.mesh.n_vertices(); ++i)
+        e = std::max(e, std::abs(s.thickness[i] - f(s.mesh.vertices[i])) / f(s.mesh.vertices[i]));
+      return e;
+    };
+    for (const bool remap : {true, false})
+      {
+        FilmState state = film_at_rest(flat, linear);
+        double    worst = 0;
+        slide(state, 0.5, 200, remap, [&](const FilmState &s) { worst = std::max(worst, error(s, linear)); });
+        if (remap)
+          check("flat film, linear h, relaxation 0.5, 200 slides: max relative error at the slid vertices", worst <= 1e-13,
+                worst, "<= 1e-13 (P1 re-sampling of a linear field is exact; measured 3e-14)");
+        else
+          check("the same taken as a stretch of the film (no re-sampling) is caught", worst > 1e-3, worst,
+                "> 1e-3");
+      }
+    {
+      // The bump on meshes of 16, 32, 64 cells per side, each slid 20 times
+      // with relaxation 0.5: the re-sampling error falls at second order.
+      std::vector<double> cells, errors;
+      for (const unsigned int m : {16u, 32u, 64u})
+        {
+          SurfaceMesh mesh = rectangle({0, 0, 0}, Tangent{{0.1, 0, 0}}, Tangent{{0, 0.1, 0}}, m, m, {{1, 1, 1, 1}});
+          std::mt19937 r(7);
+          for (unsigned int j = 1; j < m; ++j)
+            for (unsigned int i = 1; i < m; ++i)
+              {
+                mesh.vertices[j * (m + 1) + i][0] += u(r) * 0.1 / m;
+                mesh.vertices[j * (m + 1) + i][1] += u(r) * 0.1 / m;
+              }
+          validate_and_orient(mesh, "jiggled square");
+          FilmState state = film_at_rest(mesh, bump);
+          const double mass0 = state.fem->lumped_mass() * state.thickness;
+          double       worst = 0, mass = 0;
+          slide(state, 0.5, 20, true, [&](const FilmState &s) {
+            worst = std::max(worst, error(s, bump));
+            mass  = std::max(mass, std::abs(s.fem->lumped_mass() * s.thickness - mass0) / mass0);
+          });
+          cells.push_back(m);
+          errors.push_back(worst);
+          check("bump, " + std::to_string(m) + "^2 cells: liquid after every slide", mass <= 1e-13, mass, "<= 1e-13 (round-off)");
+        }
+      const auto p = convergence_table("Thickness re-sampled by 20 slides (relaxation 0.5) of a Gaussian bump, "
+                                       "jiggled square",
+                                       "motion_relaxation_remap.csv", "cells", cells, errors);
+      check("bump re-sampled at second order (order on the finest pair)", p.back() > 1.7, p.back(), "> 1.7");
+    }
+
+    // Through the stage, as a user runs it: the flat jiggled film written
+    // as an OBJ (its boundary is the wire) at rest, normal motion with
+    // relaxation; and a bubble at rest, with relaxation and without.
+    const std::string obj = results_file("relaxation_flat.obj");
+    {
+      std::ofstream out(obj);
+      out.precision(17);
+      for (const auto &x : flat.vertices)
+        out << "v " << x[0] << " " << x[1] << " " << x[2] << "\n";
+      for (const auto &t : flat.triangles)
+        out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+    }
+    const auto thickness_range = [&](const std::string &scene, std::vector<std::string> o) {
+      o.push_back("Images/Interval=0");
+      Simulation sim(scene, quiet(o));
+      sim.run();
+      const auto [lo, hi] = std::minmax_element(sim.state().thickness.begin(), sim.state().thickness.end());
+      return std::pair<double, double>(*lo * 1e9, *hi * 1e9);
+    };
+    const std::vector<std::string> flat_scene = {
+      "Mesh/Source=file", "Mesh/File/File name=" + obj, "Mesh/Displacement=0; 0; 0", "Simulation/Stages=normal motion",
+      "Physics/Gravity=0, 0, 0",
+      "Simulation/Time step=1e-4", "Simulation/End time=0.02", "Normal motion/Tangential relaxation=0.05"};
+    const auto [flat_lo, flat_hi] = thickness_range(source_dir + "/prm/oscillating_bubble.prm", flat_scene);
+    check("stage: jiggled flat film at rest, relaxation 0.05, 200 steps: h range [nm] " + text(flat_lo) + ".." +
+            text(flat_hi),
+          std::abs(flat_lo - 500) < 5e-10 && std::abs(flat_hi - 500) < 5e-10, flat_hi - flat_lo,
+          "500..500 to 1e-12 (before: 439.7..541.0)");
+    std::vector<std::pair<double, double>> bubble;
+    for (const std::string fraction : {"0", "0.05"})
+      bubble.push_back(thickness_range(source_dir + "/prm/oscillating_bubble.prm",
+                                       {"Mesh/Displacement=0; 0; 0", "Mesh/Icosphere/Refinement level=3",
+                                        "Simulation/End time=0.002", "Normal motion/Tangential relaxation=" + fraction}));
+    check("stage: bubble at rest (level 3, 200 steps), h range with relaxation 0.05 [" + text(bubble[1].first) + ", " +
+            text(bubble[1].second) + "] nm against 0 [" + text(bubble[0].first) + ", " + text(bubble[0].second) + "]",
+          std::abs(bubble[1].first - bubble[0].first) < 0.05 && std::abs(bubble[1].second - bubble[0].second) < 0.05,
+          std::max(std::abs(bubble[1].first - bubble[0].first), std::abs(bubble[1].second - bubble[0].second)),
+          "< 0.05 nm apart (before the fix: 474..553)");
+  }
+
   /// The film's weight: a free bubble falls at g (tension and air pressure
   /// exert no net force on it); with Normal motion/Weight = false it stays.
   void weight()
@@ -606,5 +816,6 @@ int main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
   return run_cases(argc, argv, {{"catenoid", catenoid}, {"oscillation", oscillation},
                                 {"stability_limit", stability_limit}, {"volume_and_mass", volume_and_mass},
-                                {"stability_map", stability_map}, {"double_bubble", double_bubble}, {"weight", weight}});
+                                {"stability_map", stability_map}, {"double_bubble", double_bubble}, {"weight", weight},
+                                {"relaxation_slide", relaxation_slide}});
 }

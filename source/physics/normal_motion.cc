@@ -122,6 +122,8 @@ namespace lamella
     spaces = std::make_unique<NormalSpaces>(state);
     // The topology does not change while the surface moves.
     component = vertex_components(state.mesh, n_components);
+    if (relaxation > 0)
+      stars = std::make_unique<VertexStars>(state.mesh);
     air    = std::make_unique<AirVolumes>(state);
     initial_volume = air->volumes(state.mesh);
     for (const auto &[region, volume] : requested_volume)
@@ -289,23 +291,32 @@ namespace lamella
       step_semi_implicit(state, dt, inverse_mass, force);
     lap("velocity step");
 
-    // Positions: the step, tangential relaxation, then the air volumes.
+    // Positions: the film's step, then tangential relaxation (a slide of
+    // the mesh along the film, which moves no liquid), then the air
+    // volumes restored at the slid positions (a motion of the film again).
     std::vector<dealii::Point<3>> x(state.mesh.vertices);
     std::vector<Tangent>          relax;
     if (relaxation > 0)
       relax = tangential_relaxation(state, *spaces, relaxation);
     for (unsigned int i = 0; i < x.size(); ++i)
-      x[i] += dt * state.normal_velocity[i] + (relax.empty() ? Tangent() : relax[i]);
+      x[i] += dt * state.normal_velocity[i];
     state.air_volume_target = target_volumes(state.time + dt);
     if (!air->bubbles().empty())
       {
-        const std::vector<dealii::Point<3>> unconstrained = x;
-        air->correct(state.mesh, x, *spaces, inverse_mass, state.air_volume_target);
+        std::vector<dealii::Point<3>> corrected = x;
+        for (unsigned int i = 0; i < x.size() && !relax.empty(); ++i)
+          corrected[i] += relax[i];
+        const std::vector<dealii::Point<3>> unconstrained = corrected;
+        air->correct(state.mesh, corrected, *spaces, inverse_mass, state.air_volume_target);
         for (unsigned int i = 0; i < x.size(); ++i)
-          state.normal_velocity[i] += (x[i] - unconstrained[i]) / dt;
+          {
+            const Tangent correction = corrected[i] - unconstrained[i];
+            x[i] += correction;
+            state.normal_velocity[i] += correction / dt;
+          }
       }
     lap("air volume");
-    move_surface(state, x, relax.empty() ? nullptr : &relax, &component, n_components);
+    move_surface(state, x, relax.empty() ? nullptr : &relax, &component, n_components, stars.get());
     lap("move surface");
 
     double       worst = 1;

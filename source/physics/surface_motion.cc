@@ -3,7 +3,10 @@
 #include <lamella/physics/film_forces.h>
 #include <lamella/physics/surface_motion.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 
 namespace lamella
 {
@@ -91,88 +94,195 @@ namespace lamella
     return p;
   }
 
-  void move_surface(FilmState &state, const std::vector<dealii::Point<3>> &positions,
-                    const std::vector<Tangent> *remap, const std::vector<unsigned int> *component,
-                    unsigned int n_components)
+  VertexStars::VertexStars(const SurfaceMesh &mesh)
   {
-    SurfaceMesh      &mesh = state.mesh;
-    SurfaceFEM       &fem  = *state.fem;
-    const unsigned int nt  = mesh.n_triangles();
+    offset.assign(mesh.n_vertices() + 1, 0);
+    for (const auto &t : mesh.triangles)
+      for (const unsigned int v : t)
+        ++offset[v + 1];
+    for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
+      offset[i + 1] += offset[i];
+    triangle.resize(offset.back());
+    std::vector<unsigned int> next(offset.begin(), offset.end() - 1);
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      for (const unsigned int v : mesh.triangles[t])
+        triangle[next[v]++] = t;
+  }
 
-    // Before: the vertices' areas, the velocity in each triangle's edge
-    // basis (u = c1 e1 + c2 e2), and for a remap the thickness gradient.
-    const Vector area_before = fem.lumped_mass();
-    std::vector<std::array<double, 2>> coefficients(nt);
+  Vector resample_slid(const SurfaceMesh &mesh, const std::vector<dealii::Point<3>> &at, const VertexStars &stars,
+                       const std::vector<Tangent> &slide, const Vector &field)
+  {
+    Vector out(field);
     dealii::parallel::apply_to_subranges(
-      0u, nt,
+      0u, mesh.n_vertices(),
       [&](unsigned int begin, unsigned int end) {
-        for (unsigned int t = begin; t < end; ++t)
+        for (unsigned int i = begin; i < end; ++i)
           {
-            const auto   &v  = mesh.triangles[t];
-            const Tangent e1 = mesh.vertices[v[1]] - mesh.vertices[v[0]], e2 = mesh.vertices[v[2]] - mesh.vertices[v[0]];
-            const double  a = e1 * e1, b = e1 * e2, c = e2 * e2, det = a * c - b * b;
-            const double  p = state.velocity[t] * e1, q = state.velocity[t] * e2;
-            coefficients[t] = {{(c * p - b * q) / det, (a * q - b * p) / det}};
+            if (slide[i].norm_square() == 0)
+              continue;
+            const dealii::Point<3> p = at[i] + slide[i];
+            // The star's triangle that holds p best: largest smallest
+            // barycentric coordinate (p projected onto its plane).
+            double                best = -std::numeric_limits<double>::infinity();
+            std::array<double, 3> weight{{1, 0, 0}};
+            unsigned int          where = stars.triangle[stars.offset[i]];
+            for (unsigned int k = stars.offset[i]; k < stars.offset[i + 1]; ++k)
+              {
+                const auto   &v  = mesh.triangles[stars.triangle[k]];
+                const Tangent e1 = at[v[1]] - at[v[0]], e2 = at[v[2]] - at[v[0]], w = p - at[v[0]];
+                const double  a = e1 * e1, b = e1 * e2, c = e2 * e2, det = a * c - b * b;
+                const double  l1 = (c * (w * e1) - b * (w * e2)) / det, l2 = (a * (w * e2) - b * (w * e1)) / det;
+                const std::array<double, 3> l{{1 - l1 - l2, l1, l2}};
+                if (const double smallest = std::min({l[0], l[1], l[2]}); smallest > best)
+                  {
+                    best   = smallest;
+                    weight = l;
+                    where  = stars.triangle[k];
+                  }
+              }
+            if (best < 0)
+              {
+                // Outside the star (a slide beyond it): the nearest
+                // triangle's coordinates clipped, so no new extremum.
+                double sum = 0;
+                for (double &l : weight)
+                  sum += (l = std::max(l, 0.));
+                for (double &l : weight)
+                  l /= sum;
+              }
+            const auto &v = mesh.triangles[where];
+            out[i]        = weight[0] * field[v[0]] + weight[1] * field[v[1]] + weight[2] * field[v[2]];
           }
       },
       1024);
-    Vector remapped;
-    if (remap)
+    return out;
+  }
+
+  namespace
+  {
+    /// Lumped (barycentric) vertex areas of the mesh with vertices @p at.
+    Vector lumped_areas(const SurfaceMesh &mesh, const std::vector<dealii::Point<3>> &at)
+    {
+      Vector area(mesh.n_vertices());
+      for (const auto &v : mesh.triangles)
+        {
+          const double third = dealii::cross_product_3d(at[v[1]] - at[v[0]], at[v[2]] - at[v[0]]).norm() / 6;
+          for (const unsigned int i : v)
+            area[i] += third;
+        }
+      return area;
+    }
+
+    /// u = c1 e1 + c2 e2 in each triangle's edge basis at @p at.
+    std::vector<std::array<double, 2>> edge_coefficients(const SurfaceMesh &mesh, const std::vector<dealii::Point<3>> &at,
+                                                         const std::vector<Tangent> &velocity)
+    {
+      std::vector<std::array<double, 2>> coefficients(mesh.n_triangles());
+      dealii::parallel::apply_to_subranges(
+        0u, mesh.n_triangles(),
+        [&](unsigned int begin, unsigned int end) {
+          for (unsigned int t = begin; t < end; ++t)
+            {
+              const auto   &v  = mesh.triangles[t];
+              const Tangent e1 = at[v[1]] - at[v[0]], e2 = at[v[2]] - at[v[0]];
+              const double  a = e1 * e1, b = e1 * e2, c = e2 * e2, det = a * c - b * b;
+              const double  p = velocity[t] * e1, q = velocity[t] * e2;
+              coefficients[t] = {{(c * p - b * q) / det, (a * q - b * p) / det}};
+            }
+        },
+        1024);
+      return coefficients;
+    }
+  } // namespace
+
+  void move_surface(FilmState &state, const std::vector<dealii::Point<3>> &positions,
+                    const std::vector<Tangent> *slide, const std::vector<unsigned int> *component,
+                    unsigned int n_components, const VertexStars *stars)
+  {
+    SurfaceMesh       &mesh = state.mesh;
+    SurfaceFEM        &fem  = *state.fem;
+    const unsigned int n = mesh.n_vertices(), nt = mesh.n_triangles();
+
+    // The film's own motion ends at @p positions, the slide starts there.
+    const std::vector<dealii::Point<3>> &film_end = positions;
+    std::vector<dealii::Point<3>>        slid;
+    if (slide)
       {
-        std::vector<Tangent> gradient;
-        fem.gradient(state.thickness, gradient);
-        std::vector<Tangent> at_vertex(mesh.n_vertices());
-        for (unsigned int t = 0; t < nt; ++t)
-          for (const unsigned int v : mesh.triangles[t])
-            at_vertex[v] += fem.cell_areas()[t] * gradient[t];
-        remapped.reinit(mesh.n_vertices());
-        for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
-          remapped[i] = (*remap)[i] * at_vertex[i] / (3 * area_before[i]);
+        slid = positions;
+        for (unsigned int i = 0; i < n; ++i)
+          slid[i] += (*slide)[i];
       }
+
+    // The film's motion: liquid per vertex kept, velocity in the edge basis.
+    const auto   coefficients = edge_coefficients(mesh, mesh.vertices, state.velocity);
+    const Vector area_before  = fem.lumped_mass();
     std::vector<unsigned int> own_component;
-    std::vector<double>       liquid_before;
-    if (remap)
+    std::vector<double>       liquid;
+    if (slide)
       {
         if (!component)
           {
             own_component = vertex_components(mesh, n_components);
             component     = &own_component;
           }
-        liquid_before = component_masses(state, *component, n_components);
+        liquid = component_masses(state, *component, n_components);
+        const Vector area_moved = lumped_areas(mesh, film_end);
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const double stretch = area_before[i] / area_moved[i];
+            state.thickness[i] *= stretch;
+            state.thickness_rate[i] *= stretch;
+          }
+        // The slide: the fields re-sampled on the film as it stands.
+        std::unique_ptr<VertexStars> own_stars;
+        if (!stars)
+          {
+            own_stars = std::make_unique<VertexStars>(mesh);
+            stars     = own_stars.get();
+          }
+        state.thickness      = resample_slid(mesh, film_end, *stars, *slide, state.thickness);
+        state.thickness_rate = resample_slid(mesh, film_end, *stars, *slide, state.thickness_rate);
+      }
+    for (unsigned int t = 0; t < nt; ++t)
+      {
+        const auto &v = mesh.triangles[t];
+        // A triangle the film did not move keeps its velocity as it is.
+        if (film_end[v[0]] == mesh.vertices[v[0]] && film_end[v[1]] == mesh.vertices[v[1]] &&
+            film_end[v[2]] == mesh.vertices[v[2]])
+          continue;
+        state.velocity[t] = coefficients[t][0] * (film_end[v[1]] - film_end[v[0]]) +
+                            coefficients[t][1] * (film_end[v[2]] - film_end[v[0]]);
       }
 
-    mesh.vertices = positions;
+    mesh.vertices = slide ? slid : positions;
     fem.move_vertices();
     ++state.geometry_version;
 
-    // After: liquid volume per vertex kept, so h scales with 1/area.
     const Vector &area_after = fem.lumped_mass();
-    for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
+    if (!slide)
       {
-        const double stretch = area_before[i] / area_after[i];
-        state.thickness[i] *= stretch;
-        state.thickness_rate[i] *= stretch;
-      }
-    dealii::parallel::apply_to_subranges(
-      0u, nt,
-      [&](unsigned int begin, unsigned int end) {
-        for (unsigned int t = begin; t < end; ++t)
+        for (unsigned int i = 0; i < n; ++i)
           {
-            const auto &v = mesh.triangles[t];
-            state.velocity[t] =
-              coefficients[t][0] * (mesh.vertices[v[1]] - mesh.vertices[v[0]]) +
-              coefficients[t][1] * (mesh.vertices[v[2]] - mesh.vertices[v[0]]);
+            const double stretch = area_before[i] / area_after[i];
+            state.thickness[i] *= stretch;
+            state.thickness_rate[i] *= stretch;
           }
-      },
-      1024);
-    if (remap)
+        return;
+      }
+    // The slide changes the discrete area of a curved film a little (a
+    // vertex leaves the surface by |slide|^2 / 2R): each component's
+    // liquid is put back exactly by one factor, so uniform stays uniform.
+    const auto after = component_masses(state, *component, n_components);
+    for (unsigned int i = 0; i < n; ++i)
+      state.thickness[i] *= liquid[(*component)[i]] / after[(*component)[i]];
+    // The velocity of a slid triangle: its vector, turned into the new plane.
+    for (unsigned int t = 0; t < nt; ++t)
       {
-        // h at the relaxed vertex positions, then the exact liquid of each
-        // component restored (the remap alone is not conservative).
-        state.thickness += remapped;
-        const auto liquid_after = component_masses(state, *component, n_components);
-        for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
-          state.thickness[i] *= liquid_before[(*component)[i]] / liquid_after[(*component)[i]];
+        const Tangent &normal = fem.cell_normals()[t];
+        const double   speed  = state.velocity[t].norm();
+        Tangent        u      = state.velocity[t] - (state.velocity[t] * normal) * normal;
+        if (const double length = u.norm(); length > 0)
+          state.velocity[t] = (speed / length) * u;
       }
   }
 

@@ -23,9 +23,10 @@ namespace lamella
   /// than a thick one. Each step: the pressures that balance the forces
   /// against volume change as predictor, the velocity step (explicit
   /// symplectic Euler, or semi-implicit: surface tension implicit, one SPD
-  /// solve), optional tangential relaxation, then the air volume of every
-  /// bubble restored by pressure offsets (AirVolumes), and the surface
-  /// moved with its film (move_surface).
+  /// solve), optional tangential relaxation (a slide of the mesh along the
+  /// film, which re-samples the film instead of stretching it), then the
+  /// air volume of every bubble restored by pressure offsets (AirVolumes),
+  /// and the surface moved with its film (move_surface).
   class NormalMotion : public Stage
   {
   public:
@@ -79,5 +80,7 @@ namespace lamella
     /// Each vertex's connected component, for the liquid kept by relaxation.
     std::vector<unsigned int>      component;
     unsigned int                   n_components = 0;
+    /// Each vertex's triangles, for the thickness re-sampled by relaxation.
+    std::unique_ptr<VertexStars>   stars;
   };
 } // namespace lamella

@@ -29,19 +29,43 @@ namespace lamella
     Tangent project(unsigned int i, const Tangent &v) const;
   };
 
-  /// Deformation response (paper 4.3) of moving the vertices to
-  /// @p positions: each vertex keeps its liquid volume h_i A_i (lumped
-  /// areas), so the film thins where it stretches; the P0 velocity keeps its
-  /// coefficients in its triangle's edge basis; the operators are
-  /// reassembled in place and state.geometry_version counts the change.
-  /// @p remap: an extra tangential displacement of each vertex (mesh
-  /// relaxation) over which h is remapped (first order, from the P0
-  /// gradients), then restored to the exact liquid volume of each
-  /// connected component (@p component: each vertex's, as
-  /// vertex_components() gives; computed here when not passed).
+  /// The triangles around each vertex (a CSR table): vertex i's are
+  /// triangle[offset[i]] .. triangle[offset[i+1]-1]. Built once per mesh.
+  struct VertexStars
+  {
+    std::vector<unsigned int> offset, triangle;
+    explicit VertexStars(const SurfaceMesh &mesh);
+  };
+
+  /// Moves the vertices by two motions of different nature:
+  /// - to @p positions, the film's own (normal) motion, which stretches the
+  ///   liquid (paper 4.3): each vertex keeps its liquid volume h_i A_i
+  ///   (lumped areas), so the film thins where it stretches, and the P0
+  ///   velocity keeps its coefficients in its triangle's edge basis;
+  /// - then by @p slide (if given), a move of the mesh along the film
+  ///   (tangential relaxation, remeshing) that moves no liquid: h (and dh/dt) are re-sampled at the slid vertices by P1
+  ///   interpolation in the film as it stood before the slide, then scaled
+  ///   per connected component (@p component, as vertex_components() gives;
+  ///   computed here when not passed) to its exact liquid volume. So a
+  ///   uniform h stays uniform and a linear one on a flat film linear, to
+  ///   round-off; the velocity keeps each triangle's vector, turned into
+  ///   the slid triangle's plane.
+  /// The operators are reassembled in place once and state.geometry_version
+  /// counts the change. @p stars: the mesh's VertexStars (built here when
+  /// not passed).
   void move_surface(FilmState &state, const std::vector<dealii::Point<3>> &positions,
-                    const std::vector<Tangent> *remap = nullptr,
-                    const std::vector<unsigned int> *component = nullptr, unsigned int n_components = 0);
+                    const std::vector<Tangent> *slide = nullptr,
+                    const std::vector<unsigned int> *component = nullptr, unsigned int n_components = 0,
+                    const VertexStars *stars = nullptr);
+
+  /// The P1 field @p field of the mesh with vertices @p at, sampled at
+  /// vertex i + @p slide[i] for every vertex (unchanged where the slide is
+  /// zero): interpolated in the triangle of vertex i's star that holds the
+  /// point (projected onto its plane), or the nearest one with its
+  /// barycentric coordinates clipped, so the result is bounded by the
+  /// field's values around each vertex.
+  Vector resample_slid(const SurfaceMesh &mesh, const std::vector<dealii::Point<3>> &at, const VertexStars &stars,
+                       const std::vector<Tangent> &slide, const Vector &field);
 
   /// Tangential relaxation towards evenly shaped triangles, keeping wires,
   /// Plateau borders and junctions on themselves: a film vertex moves by
