@@ -187,7 +187,7 @@ set key top right
 set termoption noenhanced
 set output "doc/motion_convergence.png"
 set title "Moving films: error against mesh resolution"
-set xlabel "resolution (relative: catenoid 1/size factor, sphere 2^level / 8)"
+set xlabel "resolution (relative: catenoid 1/size factor, sphere 2^level / 8, square cells / 16)"
 set ylabel "relative error"
 set logscale xy
 set xrange [0.8:5]
@@ -195,6 +195,7 @@ set key top right
 plot "doc/data/motion_catenoid.csv" using 1:2 with linespoints lw 2 title "catenoid neck radius vs a (R = a cosh(d/2a))", \
      "doc/data/motion_oscillation_l2_mesh.csv" using ($1/8):2 with linespoints lw 2 title "l = 2 oscillation frequency vs linear theory", \
      "doc/data/motion_oscillation_l3_mesh.csv" using ($1/8):2 with linespoints lw 2 title "l = 3 oscillation frequency vs linear theory", \
+     "doc/data/motion_relaxation_remap.csv" using ($1/16):2 with linespoints lw 2 title "bump re-sampled by 20 relaxation slides (cells / 16)", \
      4e-4*x**-2 with lines dt 2 lc "gray" title "order 2"
 set autoscale x
 

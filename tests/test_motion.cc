@@ -168,6 +168,14 @@ namespace
     const std::string P = l == 2 ? "(1.5*(z/sqrt(x^2+y^2+z^2))^2-0.5)"
                                  : "(2.5*(z/sqrt(x^2+y^2+z^2))^3-1.5*(z/sqrt(x^2+y^2+z^2)))";
     const std::string displacement = "1e-3*" + P + "*x; 1e-3*" + P + "*y; 1e-3*" + P + "*z";
+    // The liquid lies uniformly on the underlying sphere (500 nm per its
+    // area), as the linear theory assumes: on the displaced shape, whose
+    // area element is (1 + eps P)^2 that of the sphere to O(eps^2), h is
+    // 500 / (1 + eps P)^2. (500 nm on the displaced shape instead puts
+    // liquid 500 (1 + 2 eps P) nm on the sphere, which shifts omega_l by
+    // -eps int P^3 / int P^2 at first order: -(2/7) eps for l = 2, zero for
+    // l = 3, the level at which l = 2 used to stop converging.)
+    const std::string thickness = "500/(1+1e-3*" + P + ")^2";
     const double R = 0.02, h = 500e-9, sigma = 0.025, rho = 1000;
     Oscillation o;
     o.theory = std::sqrt(2 * sigma * (l - 1.) * (l + 2.) / (rho * h * R * R));
@@ -175,7 +183,8 @@ namespace
     {
       Simulation probe(source_dir + "/prm/oscillating_bubble.prm",
                        quiet({"Mesh/Icosphere/Refinement level=" + std::to_string(level),
-                              "Mesh/Displacement=" + displacement, "Images/Interval=0"}));
+                              "Mesh/Displacement=" + displacement, "Initial conditions/Thickness=" + thickness,
+                              "Images/Interval=0"}));
       o.limit = NormalMotion::explicit_stability_limit(probe.state());
     }
     const double period = 2 * M_PI / o.theory;
@@ -183,7 +192,8 @@ namespace
     const unsigned int steps = std::ceil(periods * period / o.dt);
     Simulation sim(source_dir + "/prm/oscillating_bubble.prm",
                    quiet({"Mesh/Icosphere/Refinement level=" + std::to_string(level),
-                          "Mesh/Displacement=" + displacement, "Normal motion/Integrator=" + integrator,
+                          "Mesh/Displacement=" + displacement, "Initial conditions/Thickness=" + thickness,
+                          "Normal motion/Integrator=" + integrator,
                           "Normal motion/Check stability limit=false", "Simulation/Time step=" + number(o.dt),
                           "Simulation/End time=" + number(steps * o.dt), "Images/Interval=0"}));
     o.vertices = sim.state().mesh.n_vertices();
@@ -232,13 +242,12 @@ namespace
                                            " rad/s, mesh (icosphere edge / 2^level), dt = limit / 4, 5 periods",
                                          "motion_oscillation_l" + std::to_string(l) + "_mesh.csv", "edge_parts", f,
                                          error, {{"omega_rad_s", omega}, {"vertices", verts}}, "relative_error");
-        // l = 3 converges at second order; l = 2 at second order on the
-        // coarse pair, then slower (doc/motion.md): asserted is what holds.
-        if (l == 3)
-          check("l = 3: frequency second order in the mesh (finest pair)", p.back() > 1.7, p.back(), "> 1.7");
-        else
-          check("l = 2: frequency error falls with every refinement", p[1] > 1 && p[2] > 0.5,
-                std::min(p[1], p[2]), "orders > 1 then > 0.5");
+        // Both converge at second order once the start holds the liquid
+        // the theory assumes (oscillate()); with 500 nm on the displaced
+        // shape l = 2 levelled off at the first-order shift (orders 1.40,
+        // 0.75).
+        check("l = " + std::to_string(l) + ": frequency second order in the mesh (both pairs)",
+              std::min(p[1], p[2]) > 1.7, std::min(p[1], p[2]), "> 1.7");
         check("l = " + std::to_string(l) + ": frequency within 0.05 % of the theory on the finest mesh",
               error.back() < 5e-4, error.back(), "< 5e-4");
       }
@@ -765,13 +774,68 @@ namespace
     std::vector<std::pair<double, double>> bubble;
     for (const std::string fraction : {"0", "0.05"})
       bubble.push_back(thickness_range(source_dir + "/prm/oscillating_bubble.prm",
-                                       {"Mesh/Displacement=0; 0; 0", "Mesh/Icosphere/Refinement level=3",
+                                       {"Mesh/Displacement=0; 0; 0", "Initial conditions/Thickness=500",
+                                        "Mesh/Icosphere/Refinement level=3",
                                         "Simulation/End time=0.002", "Normal motion/Tangential relaxation=" + fraction}));
     check("stage: bubble at rest (level 3, 200 steps), h range with relaxation 0.05 [" + text(bubble[1].first) + ", " +
             text(bubble[1].second) + "] nm against 0 [" + text(bubble[0].first) + ", " + text(bubble[0].second) + "]",
           std::abs(bubble[1].first - bubble[0].first) < 0.05 && std::abs(bubble[1].second - bubble[0].second) < 0.05,
           std::max(std::abs(bubble[1].first - bubble[0].first), std::abs(bubble[1].second - bubble[0].second)),
           "< 0.05 nm apart (before the fix: 474..553)");
+  }
+
+  /// Film mass on a fine moving mesh that relaxes (the catenoid, 4.9k
+  /// vertices, 400 steps; the relaxation puts each component's liquid back
+  /// every step): the drift stays at the round-off of the steps, not of
+  /// the sums over the vertices, which random-walked to 2.5e-13 in 1000
+  /// steps on 10k vertices when the liquid was summed in double.
+  void mass_round_off()
+  {
+    Simulation sim(source_dir + "/prm/catenoid.prm",
+                   quiet({"Mesh/File/Mesh size factor=0.5", "Simulation/End time=0.8", "Images/Interval=0"}));
+    // Summed here independently of the code (extended precision).
+    const auto liquid = [](const FilmState &s) {
+      long double m = 0;
+      for (unsigned int i = 0; i < s.mesh.n_vertices(); ++i)
+        m += static_cast<long double>(s.thickness[i]) * s.fem->lumped_mass()[i];
+      return m;
+    };
+    const long double m0    = liquid(sim.state());
+    double            drift = 0;
+    sim.observe_steps([&](const FilmState &s) { drift = std::max(drift, double(std::abs(liquid(s) - m0) / m0)); });
+    sim.run();
+    check("catenoid, " + std::to_string(sim.state().mesh.n_vertices()) + " vertices, relaxation 0.05, " +
+            std::to_string(sim.state().step) + " steps: largest relative film mass drift",
+          drift <= 1e-14, drift, "<= 1e-14 (measured 2e-15; 4e-14 with the liquid summed in double)");
+  }
+
+  /// A film whose vertex areas collapse (a bubble deflated to 3e-4 of its
+  /// volume in 10 ms) thickens beyond the blow-up detector's range: the
+  /// diagnosis names the vertex's lumped area, its triangles' shape
+  /// quality and the normal speed there, not only the thickness.
+  void collapse_diagnosis()
+  {
+    std::string diagnosis;
+    try
+      {
+        Simulation sim(source_dir + "/prm/oscillating_bubble.prm",
+                       quiet({"Mesh/Displacement=0; 0; 0", "Initial conditions/Thickness=500",
+                              "Mesh/Icosphere/Refinement level=2", "Normal motion/Integrator=semi-implicit",
+                              "Normal motion/Bubble volumes=1: 1e-8", "Normal motion/Volume change time=0.01",
+                              "Simulation/End time=0.02", "Images/Interval=0"}));
+        sim.run();
+      }
+    catch (const NumericalBreakdown &e)
+      {
+        diagnosis = e.what();
+      }
+    std::cout << "  " << diagnosis << "\n";
+    const bool named = diagnosis.find("thickness left its physical range") != std::string::npos &&
+                       diagnosis.find("lumped area") != std::string::npos &&
+                       diagnosis.find("shape quality of its triangles") != std::string::npos &&
+                       diagnosis.find("normal speed") != std::string::npos;
+    check("a collapsing film's blow-up names the vertex's area, its triangles' quality and its speed", named,
+          named ? "named" : "missing: '" + diagnosis + "'");
   }
 
   /// The film's weight: a free bubble falls at g (tension and air pressure
@@ -782,7 +846,8 @@ namespace
       {
         Simulation sim(source_dir + "/prm/oscillating_bubble.prm",
                        quiet({"Physics/Gravity=0, 0, -9.81", "Normal motion/Weight=" + std::string(on ? "true" : "false"),
-                              "Mesh/Displacement=0; 0; 0", "Mesh/Icosphere/Refinement level=4",
+                              "Mesh/Displacement=0; 0; 0", "Initial conditions/Thickness=500",
+                              "Mesh/Icosphere/Refinement level=4",
                               "Simulation/End time=0.002", "Images/Interval=0"}));
         // The enclosed air's centroid: vertices move along their normals
         // only, so the vertices' own centroid is no measure of the fall.
@@ -817,5 +882,6 @@ int main(int argc, char **argv)
   return run_cases(argc, argv, {{"catenoid", catenoid}, {"oscillation", oscillation},
                                 {"stability_limit", stability_limit}, {"volume_and_mass", volume_and_mass},
                                 {"stability_map", stability_map}, {"double_bubble", double_bubble}, {"weight", weight},
-                                {"relaxation_slide", relaxation_slide}});
+                                {"relaxation_slide", relaxation_slide}, {"collapse_diagnosis", collapse_diagnosis},
+                                {"mass_round_off", mass_round_off}});
 }

@@ -12,6 +12,7 @@
 #include <lamella/advection/advection_settings.h>
 #include <lamella/fem/linear_solver.h>
 #include <lamella/physics/film_forces.h>
+#include <lamella/physics/surface_motion.h>
 #include <lamella/render/film_renderer.h>
 
 #include <chrono>
@@ -406,6 +407,8 @@ namespace lamella
             << " (h = " << 1e9 * h << " nm at vertex " << i << ", (" << x[0] << ", "
             << x[1] << ", " << x[2] << "); initial max " << 1e9 * initial_max_thickness
             << " nm)";
+        if (!film.normal_velocity.empty())
+          msg << "; " << describe_moving_vertex(film, i, dt);
         return msg.str();
       }
     return "";

@@ -115,10 +115,17 @@ namespace lamella
   std::vector<double> component_masses(const FilmState &state,
                                        const std::vector<unsigned int> &component, unsigned int n)
   {
-    std::vector<double> mass(n, 0.);
-    const Vector       &area = state.fem->lumped_mass();
+    // Summed in extended precision: a stage that puts a component's
+    // liquid back every step (the relaxation's re-sampling) would
+    // otherwise random-walk away by the sum's round-off, eps sqrt(n) per
+    // step (2.5e-13 in 1000 steps on a 10k-vertex catenoid).
+    std::vector<long double> sum(n, 0.L);
+    const Vector            &area = state.fem->lumped_mass();
     for (unsigned int i = 0; i < state.thickness.size(); ++i)
-      mass[component[i]] += state.material.density * area[i] * state.thickness[i];
+      sum[component[i]] += static_cast<long double>(area[i]) * state.thickness[i];
+    std::vector<double> mass(n);
+    for (unsigned int c = 0; c < n; ++c)
+      mass[c] = static_cast<double>(state.material.density * sum[c]);
     return mass;
   }
 

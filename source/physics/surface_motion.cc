@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <sstream>
 
 namespace lamella
 {
@@ -317,6 +318,33 @@ namespace lamella
           d[i]                 = fraction * ((middle - mesh.vertices[i]) * t) * t;
         }
     return d;
+  }
+
+  std::string describe_moving_vertex(const FilmState &state, unsigned int i, double dt)
+  {
+    const SurfaceMesh &mesh = state.mesh;
+    const Vector      &area = state.fem->lumped_mass();
+    double             quality = 1, edge = std::numeric_limits<double>::infinity();
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      {
+        const auto &v = mesh.triangles[t];
+        if (v[0] != i && v[1] != i && v[2] != i)
+          continue;
+        quality = std::min(quality, triangle_quality(mesh, t));
+        for (const unsigned int j : v)
+          if (j != i)
+            edge = std::min(edge, mesh.vertices[i].distance(mesh.vertices[j]));
+      }
+    const double speed = i < state.normal_velocity.size() ? state.normal_velocity[i].norm() : 0;
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "the moving surface there: lumped area " << area[i] << " m^2 (" << area[i] * area.size() / area.l1_norm()
+        << " x the mean), worst shape quality of its triangles " << quality << ", normal speed " << speed
+        << " m/s (" << speed * dt / edge << " of its shortest edge per step)";
+    if (quality < 0.05)
+      msg << ": a triangle collapsed under the motion (remeshing is not implemented yet: try Normal "
+             "motion/Tangential relaxation, a finer mesh or a smaller step)";
+    return msg.str();
   }
 
   double triangle_quality(const SurfaceMesh &mesh, unsigned int t)

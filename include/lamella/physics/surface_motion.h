@@ -5,6 +5,7 @@
 #include <lamella/physics/film_state.h>
 
 #include <array>
+#include <string>
 #include <vector>
 
 namespace lamella
@@ -74,6 +75,12 @@ namespace lamella
   /// the middle of its two border neighbours; junction and wire vertices
   /// stay. Returns the displacements.
   std::vector<Tangent> tangential_relaxation(const FilmState &state, const NormalSpaces &spaces, double fraction);
+
+  /// Why vertex @p i of a moving film may have lost its thickness, for a
+  /// blow-up's diagnosis: its lumped area against the mean, the worst
+  /// shape quality of its triangles, and its normal speed (also as the
+  /// part of its shortest edge it travels in a step of @p dt).
+  std::string describe_moving_vertex(const FilmState &state, unsigned int i, double dt);
 
   /// Shape quality of triangle t: 4 sqrt(3) |T| / sum of squared edges, 1
   /// for an equilateral triangle, 0 for a degenerate one.
