@@ -7,7 +7,10 @@
 //  3. the manifold giantBubble.obj for the record that a manifold scene
 //     builds no junction data (compare with lamella-flow-benchmark's figure
 //     from before foams existed, doc/benchmark.md).
-// Release build. Writes doc/data/foam_benchmark.csv.
+//  4. the authors' 10bubbles moving (normal motion): the flow's geometry
+//     refresh against the static step, per linear solver.
+// Release build. Writes doc/data/foam_benchmark.csv and
+// foam_benchmark_moving.csv.
 //
 //   lamella-foam-benchmark [--source-dir DIR] [--csv-dir DIR] [--steps N]
 
@@ -91,6 +94,41 @@ int main(int argc, char **argv)
                    solver);
       else
         std::cout << "  10bubbles.obj: " << ten << " not found, skipped\n";
+
+      // The same foam moving (film flow + semi-implicit normal motion, 30
+      // steps: its start triangles of quality 0.004 let it run ~45 before
+      // the flow breaks down): the flow's refresh of what depends on the
+      // shape, against the static step above.
+      if (std::filesystem::exists(ten))
+        {
+          std::ofstream moving(csv_dir + "/foam_benchmark_moving.csv");
+          moving << "solver,threads,flow_ms,geometry_refresh_ms,scheme_ms,advection_ms,motion_ms\n";
+          std::cout << "10bubbles.obj moving (film flow + normal motion), 30 steps of 1 ms:\n";
+          for (const std::string solver : {"auto", "direct", "amg"})
+            for (const unsigned int threads : {1u, 2u})
+              {
+                dealii::MultithreadInfo::set_thread_limit(threads);
+                Simulation sim(src + "/benchmarks/ten_bubbles.prm",
+                               {"Mesh/File/File name=" + ten,
+                                "Mesh/File/Face labels=" + src + "/../shared/meshes/10bubbles_flabel.txt",
+                                "Simulation/Stages=film flow, normal motion", "Normal motion/Minimum quality=0",
+                                "Linear solver/Method=" + solver, "Simulation/End time=0.03", "Output/Directory=",
+                                "Output/Diagnostics interval=0", "Output/Progress=false"});
+                const RunSummary r    = sim.run();
+                const auto       part = [&](const std::string &name) {
+                  const auto it = r.ms_per_step.find(name);
+                  return it == r.ms_per_step.end() ? 0. : it->second;
+                };
+                std::cout << "  " << std::setw(6) << solver << ", " << threads << " thread(s): flow " << std::fixed
+                          << std::setprecision(2) << part("film flow") << " ms/step (geometry refresh "
+                          << part("film flow: geometry refresh") << ", scheme " << part("film flow: scheme coupled")
+                          << ", advection " << part("film flow: advection of u") << "), normal motion "
+                          << part("normal motion") << "\n";
+                moving << solver << "," << threads << "," << part("film flow") << ","
+                       << part("film flow: geometry refresh") << "," << part("film flow: scheme coupled") << ","
+                       << part("film flow: advection of u") << "," << part("normal motion") << "\n";
+              }
+        }
 
       for (const std::string solver : {"cg", "direct"})
         case_row("gmsh cluster, 100 bubbles", src + "/prm/bubble_cluster.prm",

@@ -75,7 +75,7 @@ lamella_test_program(test_foam junction_constant junction_split junction_blob fo
   fill_from_junction continuity foam_waves foam_solvers)
 lamella_test_program(test_output thickness_rate hdf5_velocity)
 lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble weight
-  relaxation_slide collapse_diagnosis mass_round_off)
+  relaxation_slide collapse_diagnosis mass_round_off auto_solver)
 
 # A fresh build directory has no timing history: CTest is told which tests
 # are long (seconds, measured with ctest -j2) so that it starts them first

@@ -11,6 +11,7 @@
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
 #include <lamella/mesh/region_labels.h>
+#include <lamella/fem/linear_solver.h>
 #include <lamella/mesh/generators.h>
 #include <lamella/physics/normal_motion.h>
 #include <lamella/physics/surface_motion.h>
@@ -763,7 +764,8 @@ namespace
       return std::pair<double, double>(*lo * 1e9, *hi * 1e9);
     };
     const std::vector<std::string> flat_scene = {
-      "Mesh/Source=file", "Mesh/File/File name=" + obj, "Mesh/Displacement=0; 0; 0", "Simulation/Stages=normal motion",
+      "Mesh/Source=file", "Mesh/File/File name=" + obj, "Mesh/Displacement=0; 0; 0", "Initial conditions/Thickness=500",
+      "Simulation/Stages=normal motion",
       "Physics/Gravity=0, 0, 0",
       "Simulation/Time step=1e-4", "Simulation/End time=0.02", "Normal motion/Tangential relaxation=0.05"};
     const auto [flat_lo, flat_hi] = thickness_range(source_dir + "/prm/oscillating_bubble.prm", flat_scene);
@@ -807,6 +809,57 @@ namespace
     check("catenoid, " + std::to_string(sim.state().mesh.n_vertices()) + " vertices, relaxation 0.05, " +
             std::to_string(sim.state().step) + " steps: largest relative film mass drift",
           drift <= 1e-14, drift, "<= 1e-14 (measured 2e-15; 4e-14 with the liquid summed in double)");
+  }
+
+  /// Linear solver/Method = auto on a moving surface: factored while the
+  /// matrix stays, CG with Jacobi once it changes (a factorisation redone
+  /// every step cost 13 ms of an 18 ms flow step on the authors' moving
+  /// 10bubbles, lamella-foam-benchmark); the solutions agree with the
+  /// direct solver's to the CG tolerance, alone and in a moving run.
+  void auto_solver()
+  {
+    SurfaceMesh mesh = icosphere({0, 0, 0}, 0.02, 8);
+    SurfaceFEM  fem(mesh);
+    dealii::SparseMatrix<double> A(fem.sparsity_pattern());
+    A.copy_from(fem.mass_matrix());
+    A.add(1e-6, fem.stiffness_matrix());
+    Vector b(fem.n_dofs()), x(fem.n_dofs()), y(fem.n_dofs());
+    for (unsigned int i = 0; i < b.size(); ++i)
+      b[i] = std::cos(3 * mesh.vertices[i][0] / 0.02) * fem.lumped_mass()[i];
+    SPDSolver solver;
+    LinearSolverSettings settings; // Method = auto
+    solver.initialize(A, settings);
+    const std::string first = solver.method();
+    solver.solve(b, x);
+    A.add(1e-7, fem.stiffness_matrix()); // the values changed, as on a moving surface
+    solver.initialize(A, settings);
+    const std::string second = solver.method();
+    solver.solve(b, y);
+    SPDSolver exact;
+    settings.method = "direct";
+    exact.initialize(A, settings);
+    Vector z(fem.n_dofs());
+    exact.solve(b, z);
+    z -= y;
+    check("auto: 'direct' while the matrix stays, then 'cg' (" + first + ", " + second + ")",
+          first == "direct" && second == "cg", first + " then " + second);
+    check("auto: the CG solution against the direct one (relative)", z.linfty_norm() <= 1e-8 * y.linfty_norm(),
+          z.linfty_norm() / y.linfty_norm(), "<= 1e-8");
+
+    // A moving run (the deforming sphere, flow + motion, level 3, 50 steps).
+    std::vector<Vector> h;
+    for (const std::string method : {"auto", "direct"})
+      {
+        Simulation sim(source_dir + "/prm/deforming_sphere.prm",
+                       quiet({"Mesh/Icosphere/Refinement level=3", "Simulation/End time=0.1", "Images/Interval=0",
+                              "Linear solver/Method=" + method}));
+        sim.run();
+        h.push_back(sim.state().thickness);
+      }
+    Vector d = h[0];
+    d -= h[1];
+    check("deforming sphere, 50 steps: thickness with auto against direct (relative)",
+          d.linfty_norm() <= 1e-8 * h[1].linfty_norm(), d.linfty_norm() / h[1].linfty_norm(), "<= 1e-8");
   }
 
   /// A film whose vertex areas collapse (a bubble deflated to 3e-4 of its
@@ -883,5 +936,5 @@ int main(int argc, char **argv)
                                 {"stability_limit", stability_limit}, {"volume_and_mass", volume_and_mass},
                                 {"stability_map", stability_map}, {"double_bubble", double_bubble}, {"weight", weight},
                                 {"relaxation_slide", relaxation_slide}, {"collapse_diagnosis", collapse_diagnosis},
-                                {"mass_round_off", mass_round_off}});
+                                {"mass_round_off", mass_round_off}, {"auto_solver", auto_solver}});
 }

@@ -12,9 +12,16 @@ namespace lamella
   void LinearSolverSettings::declare_parameters(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Linear solver");
-    prm.declare_entry("Method", "direct", dealii::Patterns::Selection("direct|amg|cg"),
+    prm.declare_entry("Method", "auto", dealii::Patterns::Selection("auto|direct|amg|cg"),
+                      "'auto': 'direct' while the matrix stays (a static mesh), 'cg' once "
+                      "it changes every step (a moving surface, where a factorisation or "
+                      "multigrid hierarchy would be rebuilt every step: 6-13 ms on the "
+                      "authors' 10bubbles against 0.1 ms for Jacobi); choose 'amg' for a "
+                      "moving surface whose system is stiff (c dt much larger than the "
+                      "mesh size: CG needs many iterations, diagnostics.csv shows them). "
                       "'direct': UMFPACK sparse LU, factored once while the mesh is "
-                      "static and reused every step. 'amg': conjugate gradients with "
+                      "static and reused every step (refactored every step on a moving "
+                      "surface). 'amg': conjugate gradients with "
                       "a Trilinos ML algebraic multigrid preconditioner (less memory "
                       "on large meshes). 'cg': conjugate gradients with a Jacobi "
                       "preconditioner, started from the previous solution: the "
@@ -48,12 +55,15 @@ namespace lamella
     direct.reset();
     amg.reset();
     jacobi.reset();
-    if (settings.method == "direct")
+    resolved = settings.method;
+    if (resolved == "auto")
+      resolved = ++builds == 1 ? "direct" : "cg";
+    if (resolved == "direct")
       {
         direct = std::make_unique<dealii::SparseDirectUMFPACK>();
         direct->initialize(A);
       }
-    else if (settings.method == "cg")
+    else if (resolved == "cg")
       {
         jacobi = std::make_unique<dealii::PreconditionJacobi<dealii::SparseMatrix<double>>>();
         jacobi->initialize(A);
@@ -105,7 +115,7 @@ namespace lamella
     catch (const dealii::SolverControl::NoConvergence &exc)
       {
         std::ostringstream msg;
-        msg << "linear solver: CG (" << settings.method << ") did not converge in "
+        msg << "linear solver: CG (" << resolved << ") did not converge in "
             << exc.last_step << " iterations (residual " << exc.last_residual / initial
             << " of the initial one, tolerance " << settings.tolerance
             << "); raise Linear solver/Max iterations or use Method = direct";

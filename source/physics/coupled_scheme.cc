@@ -106,9 +106,9 @@ namespace lamella
                                   "(a consistent mass matrix breaks positivity)");
       }
       Subsection s(prm, "Linear solver");
-      if (prm.get("Method") != "direct")
+      if (prm.get("Method") != "direct" && prm.get("Method") != "auto")
         prm.fail("Method", "Coupled scheme/Thickness flux = upwind solves a new non-symmetric "
-                           "system every step: it needs Method = direct");
+                           "system every step: it needs Method = direct (or auto)");
     }
 
     bool explicit_flux() const override { return !upwind; }

@@ -19,7 +19,7 @@ namespace lamella
   /// CG preconditioned by Trilinos ML algebraic multigrid, or CG with Jacobi.
   struct LinearSolverSettings
   {
-    std::string  method         = "direct";
+    std::string  method         = "auto";
     double       tolerance      = 1e-10;
     unsigned int max_iterations = 1000;
 
@@ -31,6 +31,9 @@ namespace lamella
   {
   public:
     /// Factors or builds the preconditioner; @p matrix must outlive this.
+    /// Method 'auto' factors while the matrix stays; called again (its
+    /// values changed: a moving surface, where a factorisation would be
+    /// redone every step), it turns to CG with Jacobi for good.
     void initialize(const dealii::SparseMatrix<double> &matrix,
                     const LinearSolverSettings &settings);
     /// Solves A x = b; x is the initial guess for CG. CG solves for the
@@ -41,7 +44,8 @@ namespace lamella
     /// CG does not converge.
     unsigned int solve(const dealii::Vector<double> &b, dealii::Vector<double> &x) const;
 
-    const std::string &method() const { return settings.method; }
+    /// The method in use ('auto' resolved).
+    const std::string &method() const { return resolved; }
 
     /// Of the last solve(): iterations and final residual relative to the
     /// initial one (0 for the direct solver).
@@ -51,6 +55,8 @@ namespace lamella
   private:
     const dealii::SparseMatrix<double>                      *matrix = nullptr;
     LinearSolverSettings                                     settings;
+    std::string                                              resolved;
+    unsigned int                                             builds = 0;
     std::unique_ptr<dealii::SparseDirectUMFPACK>             direct;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
     std::unique_ptr<dealii::PreconditionJacobi<dealii::SparseMatrix<double>>> jacobi;
