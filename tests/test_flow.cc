@@ -245,6 +245,10 @@ namespace
       unsigned int n_components = 0;
       const auto   component    = vertex_components(sim.state().mesh, n_components);
       const auto   before       = component_masses(sim.state(), component, n_components);
+      // The upwind solve's round-off is put back by scaling: asserted is
+      // that it is round-off, before it is applied.
+      double fixup = 0;
+      sim.observe_steps([&fixup](const FilmState &f) { fixup = std::max(fixup, f.report.mass_fixup); });
       const RunSummary s        = sim.run();
       const auto   after        = component_masses(sim.state(), component, n_components);
       double       drift        = 0;
@@ -253,6 +257,9 @@ namespace
       double lowest = sim.state().thickness[0];
       for (const double h : sim.state().thickness)
         lowest = std::min(lowest, h);
+      check(std::string(flux_upwind ? "upwind" : "centred") + ", " + scene.substr(scene.rfind('/') + 1) + " (" +
+              std::to_string(s.steps) + " steps): largest mass put-back of a step",
+            fixup < 1e-11, fixup, "< 1e-11 (round-off of a direct solve whose matrix has c^2 dt^2 / cell^2 ~ 1e4)");
       return std::make_tuple(s, drift, lowest);
     };
     // The Newton scene (gmsh frame, semi-Lagrangian advection) stirred, at
@@ -320,33 +327,72 @@ namespace
         }
   }
 
+  /// Film mass over 1000 steps of the Newton scene (gmsh mesh,
+  /// semi-Lagrangian advection). The coupled scheme conserves mass by its
+  /// form (1^T K = 0, 1^T D = 0, TR-BDF2's combination sums to one) and
+  /// puts back what round-off leaves every step, so the drift after the
+  /// put-back proves nothing. Asserted instead: the put-back itself, before
+  /// it is applied (the largest StepReport::mass_fixup over the steps), is
+  /// round-off; and with it off (Coupled scheme/Mass put-back = false) the
+  /// mass still holds, for every time integration and the upwind flux. The
+  /// split scheme's correction is no round-off (semi-Lagrangian h is not
+  /// conservative): its size per step is bounded, and without it the mass
+  /// drifts.
   void mass()
   {
-    // 1000 steps of the Newton scene (gmsh mesh, semi-Lagrangian advection).
     const auto run = [](const std::vector<std::string> &o) {
       Simulation sim(newton, quiet(o));
-      return sim.run().final.mass_drift;
+      return run_watching_mass(sim);
     };
-    const double coupled = run({"Simulation/Time step=0.001", "Simulation/End time=1"});
-    check("coupled: relative mass drift over 1000 steps", coupled < 1e-12, coupled, "< 1e-12");
-    const double bfecc = run({"Simulation/Time step=0.001", "Simulation/End time=1", "Advection/Method=bfecc"});
-    check("coupled + BFECC: relative mass drift over 1000 steps", bfecc < 1e-12, bfecc, "< 1e-12");
+    const std::vector<std::string> coupled_steps = {"Simulation/Time step=0.001", "Simulation/End time=1"};
+    std::ofstream csv(results_file("mass_drift.csv"));
+    csv << "case,relative_drift_1000_steps,largest_fixup_per_step\n";
+    const auto record = [&](const std::string &name, const MassRecord &m) {
+      csv << name << "," << m.drift << "," << m.fixup << "\n";
+      check(name + ": 1000 steps", m.steps == 1000, m.steps, "1000");
+    };
+    for (const std::string advection : {"semi-lagrangian", "bfecc"})
+      {
+        auto o = coupled_steps;
+        o.push_back("Advection/Method=" + advection);
+        const MassRecord m = run(o);
+        record("coupled_" + advection, m);
+        check("coupled + " + advection + ": largest mass put-back of a step, before it is applied", m.fixup < 1e-13,
+              m.fixup, "< 1e-13 (round-off)");
+        check("coupled + " + advection + ": relative mass drift over 1000 steps", m.drift < 1e-12, m.drift, "< 1e-12");
+      }
+    for (const std::string option : {"Coupled scheme/Time integration=backward euler",
+                                     "Coupled scheme/Time integration=trapezoidal",
+                                     "Coupled scheme/Time integration=tr-bdf2", "Coupled scheme/Thickness flux=upwind"})
+      {
+        auto o = coupled_steps;
+        o.insert(o.end(), {option, "Coupled scheme/Mass put-back=false"});
+        const MassRecord  m    = run(o);
+        const std::string name = option.substr(option.find('=') + 1) + ", no put-back";
+        record(name, m);
+        // (Measured even when not applied.)
+        check(name + ": largest mass correction a step would need", m.fixup < 1e-13, m.fixup, "< 1e-13 (round-off)");
+        check(name + ": relative mass drift over 1000 steps", m.drift < 1e-12, m.drift, "< 1e-12");
+      }
     const std::vector<std::string> split = {"Film flow/Scheme=split", "Simulation/Time step=0.0002",
                                             "Physics/Gravity=0, 0, 0",
                                             "Simulation/End time=0.2",
                                             "Initial conditions/Thickness=500+200*sin(31.4*x)*sin(31.4*z)",
                                             "Initial conditions/Velocity=0.05*sin(31.4*z); 0; 0.05*sin(31.4*x)"};
-    const double corrected = run(split);
-    check("split + correction: relative mass drift over 1000 steps", corrected < 1e-12, corrected, "< 1e-12");
+    const MassRecord corrected = run(split);
+    record("split_corrected", corrected);
+    check("split + correction: relative mass drift over 1000 steps", corrected.drift < 1e-12, corrected.drift,
+          "< 1e-12");
     auto uncorrected_run = split;
     uncorrected_run.push_back("Split scheme/Mass correction=false");
-    const double uncorrected = run(uncorrected_run);
-    std::cout << "  split without correction: relative mass drift over 1000 steps " << uncorrected << "\n";
-    check("split without correction drifts (semi-Lagrangian h is not conservative)", uncorrected > 1e-10,
-          uncorrected, "> 1e-10 (reported)");
-    std::ofstream(results_file("mass_drift.csv")) << "case,relative_drift_1000_steps\ncoupled," << coupled
-                                                  << "\ncoupled_bfecc," << bfecc << "\nsplit_corrected,"
-                                                  << corrected << "\nsplit_uncorrected," << uncorrected << "\n";
+    const MassRecord uncorrected = run(uncorrected_run);
+    record("split_uncorrected", uncorrected);
+    std::cout << "  split: largest correction of a step " << corrected.fixup
+              << "; without it, relative mass drift over 1000 steps " << uncorrected.drift << "\n";
+    check("split: the correction of a step is small (the advection's mass error)", corrected.fixup < 1e-3,
+          corrected.fixup, "< 1e-3");
+    check("split without correction drifts (semi-Lagrangian h is not conservative)", uncorrected.drift > 1e-10,
+          uncorrected.drift, "> 1e-10 (reported)");
   }
 
   /// Largest dt (up to a cap) for which 200 steps of the draining case stay
@@ -872,14 +918,16 @@ namespace
           unsigned int  n_components = 0;
           const auto    component    = vertex_components(sim.state().mesh, n_components);
           const auto    before       = component_masses(sim.state(), component, n_components);
-          sim.run();
+          const MassRecord m         = run_watching_mass(sim);
           const auto after = component_masses(sim.state(), component, n_components);
           double     drift = 0;
           for (unsigned int c = 0; c < n_components; ++c)
             drift = std::max(drift, std::abs(after[c] - before[c]) / before[c]);
-          check(form + ": relative mass drift per component, " + name + " (" + std::to_string(n_components) +
-                  " component(s), " + std::to_string(int(std::round(end / 0.001))) + " steps)",
-                drift < 1e-12, drift, "< 1e-12");
+          const std::string run = std::string(name) + " (" + std::to_string(n_components) + " component(s), " +
+                                  std::to_string(int(std::round(end / 0.001))) + " steps)";
+          // The drift is after the scheme's put-back: that it is round-off is the point.
+          check(form + ": largest mass put-back of a step, " + run, m.fixup < 1e-13, m.fixup, "< 1e-13 (round-off)");
+          check(form + ": relative mass drift per component, " + run, drift < 1e-12, drift, "< 1e-12");
         }
   }
 } // namespace

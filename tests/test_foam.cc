@@ -14,6 +14,7 @@
 
 #include "test_support.h"
 
+#include <array>
 #include <cmath>
 
 using namespace lamella;
@@ -221,81 +222,161 @@ namespace
   }
 
   /// Film mass per connected component over 1000 steps on the cluster and
-  /// the three-film frame: coupled to round-off, split with its correction.
+  /// the three-film frame. The coupled scheme conserves mass by its form
+  /// and puts back its round-off every step, so asserted is that put-back,
+  /// before it is applied (test_flow.mass runs it switched off); the split
+  /// scheme's correction (of semi-Lagrangian h, not conservative) is
+  /// bounded per step.
   void foam_mass()
   {
     const std::string cluster = source_dir + "/prm/bubble_cluster.prm";
     const std::string films   = source_dir + "/prm/three_films.prm";
-    const auto        drift   = [](const std::string &scene, const std::vector<std::string> &o) {
+    const auto        run     = [](const std::string &scene, const std::vector<std::string> &o) {
       Simulation sim(scene, quiet(o));
-      return sim.run().final.mass_drift;
+      return run_watching_mass(sim);
+    };
+    const auto coupled_checks = [](const std::string &name, const MassRecord &m) {
+      check(name + ", coupled: largest mass put-back of a step, before it is applied", m.steps == 1000 &&
+              m.fixup < 1e-13, m.fixup, "< 1e-13 (round-off)");
+      check(name + ", coupled: relative mass drift (worst component) over 1000 steps", m.drift <= 1e-13, m.drift,
+            "<= 1e-13");
+    };
+    const auto split_checks = [](const std::string &name, const MassRecord &m) {
+      // (Round-off here too: the draining flow barely moves the traces.)
+      check(name + ", split: largest correction of a step (the advection's mass error)", m.steps == 1000 &&
+              m.fixup < 1e-12, m.fixup, "< 1e-12");
+      check(name + ", split + correction: relative mass drift over 1000 steps", m.drift <= 1e-12, m.drift, "<= 1e-12");
     };
     const std::vector<std::string> coarse = {"Mesh/Bubble cluster/Mesh size=0.008"};
     auto coupled = coarse;
     coupled.insert(coupled.end(), {"Simulation/Time step=0.003", "Simulation/End time=3"});
-    const double c1 = drift(cluster, coupled);
-    check("cluster, coupled: relative mass drift (worst component) over 1000 steps", c1 <= 1e-13, c1, "<= 1e-13");
+    coupled_checks("cluster", run(cluster, coupled));
     auto split = coarse;
     // The split scheme's explicit wave step needs c dt below the smallest
     // triangles: a slower wave (sigma_f = 10 N/m) for a usable dt.
     split.insert(split.end(), {"Film flow/Scheme=split", "Physics/Flow tension=10", "Simulation/Time step=0.0005",
                                "Simulation/End time=0.5"});
-    const double s1 = drift(cluster, split);
-    check("cluster, split + correction: relative mass drift over 1000 steps", s1 <= 1e-12, s1, "<= 1e-12");
-    const double c2 =
-      drift(films, {"Mesh/Global refinements=1", "Simulation/Time step=0.003", "Simulation/End time=3"});
-    check("three films, coupled: relative mass drift over 1000 steps", c2 <= 1e-13, c2, "<= 1e-13");
-    const double s2 = drift(films, {"Mesh/Global refinements=1", "Film flow/Scheme=split", "Physics/Flow tension=10",
-                                    "Simulation/Time step=0.0005", "Simulation/End time=0.5"});
-    check("three films, split + correction: relative mass drift over 1000 steps", s2 <= 1e-12, s2, "<= 1e-12");
+    split_checks("cluster", run(cluster, split));
+    coupled_checks("three films",
+                   run(films, {"Mesh/Global refinements=1", "Simulation/Time step=0.003", "Simulation/End time=3"}));
+    split_checks("three films", run(films, {"Mesh/Global refinements=1", "Film flow/Scheme=split",
+                                            "Physics/Flow tension=10", "Simulation/Time step=0.0005",
+                                            "Simulation/End time=0.5"}));
   }
 
-  /// Each of the three films settles to the exponential h0 exp(-z/l), one
-  /// h0 for all (the thickness is continuous through the border), at
-  /// second order in the mesh size: 8^2 .. 64^2 squares per film.
+  /// Three films of different sizes at one border drain to one profile
+  /// h0 exp(-z/l) (l = c^2/g): the scene's frame displaced so that film 0
+  /// is a 10 x 10 cm square, film 1 a 5 x 10 cm rectangle and film 2 a
+  /// trapezoid 10 cm wide at the bottom and 4 cm at the top. Alone, each
+  /// film would drain from the uniform start to its own h0 (the trapezoid,
+  /// wide where the liquid collects, to a smaller one); sharing the border
+  /// they share h0, so liquid must cross it: the trapezoid gains 13 % of its
+  /// liquid and the others lose 6 %. Asserted at second order in the mesh
+  /// size (8^2 .. 64^2 squares per film): each film's profile; and each
+  /// film's liquid against the exact share, from the widths alone. (Drag
+  /// 15/s: the slowest mode, liquid moving across the films, decays at
+  /// gamma/2; at 40/s it is overdamped and 2 % of the exchange is left.)
   void three_films_equilibrium()
   {
     const std::string films = source_dir + "/prm/three_films.prm";
+    // Film k: width W_k (1 - a_k z/L), 0 <= z <= L; which film a point is
+    // in from its side of the border (film 0 along +y, 1 at x < 0, 2 at x > 0).
+    const double                L = 0.1, g = 9.81, H = 500e-9;
+    const std::array<double, 3> W = {{0.1, 0.05, 0.1}}, a = {{0, 0, 0.6}};
+    const std::string           shape = "x < -1e-9 ? -0.5*@ : (x > 1e-9 ? -6*z*@ : 0)";
+    const auto with = [&](const std::string &v) {
+      std::string e = shape;
+      for (std::size_t p; (p = e.find('@')) != std::string::npos;)
+        e.replace(p, 1, v);
+      return e;
+    };
+    const std::string displacement = "Mesh/Displacement=" + with("x") + "; " + with("y") + "; 0";
+    const auto film_of = [](const dealii::Point<3> &centroid) { return centroid[0] < -1e-9 ? 1 : (centroid[0] > 1e-9 ? 2 : 0); };
+
+    // The exact equilibrium: h0 from the total liquid H sum_k A_k, film k's
+    // liquid h0 E_k, with A_k = int w_k dz and E_k = int w_k exp(-z/l) dz.
+    double c2 = 0;
+    {
+      Simulation probe(films, quiet({"Mesh/Global refinements=0", "Simulation/End time=0.005"}));
+      c2 = probe.state().material.wave_speed_squared();
+    }
+    const double l = c2 / g, q = std::exp(-L / l);
+    std::array<double, 3> A{}, E{};
+    double                sum_A = 0, sum_E = 0;
+    for (unsigned int k = 0; k < 3; ++k)
+      {
+        A[k] = W[k] * L * (1 - a[k] / 2);
+        E[k] = W[k] * (l * (1 - q) - (a[k] / L) * (l * l - l * (L + l) * q));
+        sum_A += A[k];
+        sum_E += E[k];
+      }
+    const double          h0 = H * sum_A / sum_E;
+    std::array<double, 3> exact_gain{};
+    for (unsigned int k = 0; k < 3; ++k)
+      exact_gain[k] = h0 * E[k] / (H * A[k]) - 1;
+    std::cout << "  exact: h0 = " << 1e9 * h0 << " nm; liquid gained by film 0, 1, 2: " << exact_gain[0] << ", "
+              << exact_gain[1] << ", " << exact_gain[2] << " of its own\n";
+
     std::vector<double> n, error;
     std::map<std::string, std::vector<double>> per_film;
     for (const unsigned int r : {0u, 1u, 2u, 3u})
       {
-        Simulation sim(films, quiet({"Mesh/Global refinements=" + std::to_string(r), "Film flow/Damping rate=40",
-                                     "Simulation/End time=2", "Simulation/Time step=0.005"}));
+        Simulation sim(films, quiet({"Mesh/Global refinements=" + std::to_string(r), displacement,
+                                     "Analytic solution/Thickness=" + number(1e9 * h0) + "*exp(-z/" + number(l) + ")",
+                                     "Film flow/Damping rate=15", "Simulation/End time=2",
+                                     "Simulation/Time step=0.005"}));
         const RunSummary s = sim.run();
         n.push_back(8 << r);
         error.push_back(s.final.l2_error_nm);
-        // The RMS error film by film.
-        const auto  &state = sim.state();
-        const auto  &film  = state.fem->junctions()->film_of_triangle;
-        const double c2 = state.material.wave_speed_squared(), L = 0.1, g = 9.81, H = 500e-9;
-        const auto   exact = [&](const dealii::Point<3> &p) {
-          return H * (L * g / c2) * std::exp(-p[2] * g / c2) / (1 - std::exp(-L * g / c2));
-        };
-        std::array<double, 3> sum{}, area{};
+        // Film by film: the RMS error and the liquid.
+        const auto           &state = sim.state();
+        std::array<double, 3> sum{}, area{}, liquid{};
         for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
-          for (const unsigned int v : state.mesh.triangles[t])
-            {
-              const double d = state.thickness[v] - exact(state.mesh.vertices[v]);
-              sum[film[t]] += state.fem->cell_areas()[t] / 3 * d * d;
-              area[film[t]] += state.fem->cell_areas()[t] / 3;
-            }
+          {
+            const auto  &v = state.mesh.triangles[t];
+            const auto  &x = state.mesh.vertices;
+            const int    k = film_of(dealii::Point<3>((x[v[0]] + x[v[1]] + x[v[2]]) / 3.));
+            const double at = state.fem->cell_areas()[t];
+            for (const unsigned int i : v)
+              {
+                const double d = state.thickness[i] - h0 * std::exp(-x[i][2] / l);
+                sum[k] += at / 3 * d * d;
+                area[k] += at / 3;
+                liquid[k] += at / 3 * state.thickness[i];
+              }
+          }
         for (unsigned int k = 0; k < 3; ++k)
-          per_film["film_" + std::to_string(k) + "_nm"].push_back(1e9 * std::sqrt(sum[k] / area[k]));
+          {
+            const std::string film = "film_" + std::to_string(k);
+            per_film[film + "_nm"].push_back(1e9 * std::sqrt(sum[k] / area[k]));
+            per_film[film + "_area_error"].push_back(area[k] / A[k] - 1);
+            // The error in the liquid gained, relative to the exact gain.
+            per_film[film + "_gain_error"].push_back((liquid[k] / (H * A[k]) - 1) / exact_gain[k] - 1);
+          }
       }
-    const auto p = convergence_table("Three films at a border draining to h0 exp(-z/l) (l = 3 cm): RMS error [nm]",
+    const auto p = convergence_table("Three films of different sizes at a border draining to h0 exp(-z/l) (l = 3 cm): "
+                                     "RMS error [nm], per film the RMS error, the area and the liquid gained "
+                                     "(relative to the exact)",
                                      "foam_three_films_equilibrium.csv", "cells_per_side", n, error, per_film);
     check("three films: equilibrium order (16->32)", p[2] >= 1.8, p[2], ">= 1.8");
     check("three films: equilibrium order (32->64)", p[3] >= 1.8, p[3], ">= 1.8");
-    double lo = 1e300, hi = 0;
-    for (const auto &[name, e] : per_film)
+    for (unsigned int k = 0; k < 3; ++k)
       {
-        const auto q = orders(n, e);
-        check(name + ": order (32->64)", q[3] >= 1.8, q[3], ">= 1.8");
-        lo = std::min(lo, e[3]);
-        hi = std::max(hi, e[3]);
+        const std::string film = "film_" + std::to_string(k);
+        const auto       &e    = per_film[film + "_nm"];
+        const auto        o    = orders(n, e);
+        check(film + ": profile order (32->64)", o[3] >= 1.8, o[3], ">= 1.8");
+        check(film + ": area as the widths give it", std::abs(per_film[film + "_area_error"][3]) < 1e-12,
+              per_film[film + "_area_error"][3], "< 1e-12");
+        // (Superconvergent: 2e-4 on 8x8, 1e-6 on 64x64, where the last of
+        // the transient is left after 2 s.)
+        const auto  &gain  = per_film[film + "_gain_error"];
+        const double worst = std::max(std::max(std::abs(gain[0]), std::abs(gain[1])),
+                                      std::max(std::abs(gain[2]), std::abs(gain[3])));
+        check(film + ": liquid gained through the border (exact " + text(exact_gain[k]) +
+                " of its own): error relative to the gain, worst over the meshes",
+              worst < 1e-3, worst, "< 1e-3 (1: nothing crossed)");
       }
-    check("the three films reach the same profile (errors on 64x64 within 1 %)", hi < 1.01 * lo, hi / lo, "< 1.01");
   }
 
   /// A thin film between two thicker ones, no gravity: the coupled scheme

@@ -361,29 +361,67 @@ namespace
           estimates[4] / estimates[3], "4");
   }
 
+  /// Air volume of every region from the mesh alone, by the divergence
+  /// theorem with the field (0, 0, z): V_r = sum of |T| n_z z_T over the
+  /// films around r, n = (x1 - x0) x (x2 - x0) / 2|T| pointing out of
+  /// regions[t][0] (exact on flat triangles; the code sums tetrahedra).
+  std::vector<double> enclosed_volumes(const SurfaceMesh &mesh)
+  {
+    int n = 0;
+    for (const auto &r : mesh.regions)
+      n = std::max({n, r[0] + 1, r[1] + 1});
+    std::vector<double> volume(n, 0.);
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      {
+        const auto &v = mesh.triangles[t];
+        const auto &x = mesh.vertices;
+        const auto  r = mesh.regions[t];
+        if (r[0] == r[1])
+          continue;
+        const double flux = 0.5 * dealii::cross_product_3d(x[v[1]] - x[v[0]], x[v[2]] - x[v[0]])[2] *
+                            (x[v[0]][2] + x[v[1]][2] + x[v[2]][2]) / 3;
+        if (r[0] >= 0)
+          volume[r[0]] += flux;
+        if (r[1] >= 0)
+          volume[r[1]] -= flux;
+      }
+    return volume;
+  }
+
   /// Air volume and film mass while surfaces move: 1000 steps of each
   /// moving scene (meshes coarsened where the scene's is fine), every step
-  /// checked: relative air-volume drift <= 1e-10, film mass <= 1e-12.
+  /// checked. The air volume of each bubble against its volume at the
+  /// start, both computed here from the mesh (not against the code's
+  /// target, which a correction that followed the volume would match), on
+  /// the scenes with bubbles (the others have none to keep): relative drift
+  /// <= 1e-12. Film mass <= 1e-12, and where the film flows the coupled
+  /// scheme's mass put-back is no more than its CG solve's residual.
   void volume_and_mass()
   {
     struct Case
     {
       std::string scene;
       std::vector<std::string> o;
+      unsigned int bubbles;
+      bool         flow = false;
     };
     const std::vector<Case> cases = {
-      {"oscillating_bubble", {"Simulation/End time=0.01"}},
-      {"deforming_sphere", {"Mesh/Icosphere/Refinement level=4", "Simulation/End time=2", "Linear solver/Method=cg"}},
-      {"catenoid", {"Simulation/End time=2"}},
-      {"cube_frame", {"Simulation/End time=2"}},
-      {"double_bubble_relax", {"Simulation/End time=2"}}};
+      {"oscillating_bubble", {"Simulation/End time=0.01"}, 1},
+      {"deforming_sphere", {"Mesh/Icosphere/Refinement level=4", "Simulation/End time=2", "Linear solver/Method=cg"}, 1, true},
+      {"catenoid", {"Simulation/End time=2"}, 0},
+      {"cube_frame", {"Simulation/End time=2"}, 0},
+      {"double_bubble_relax", {"Simulation/End time=2"}, 2}};
     for (const auto &c : cases)
       {
         auto o = c.o;
         o.push_back("Images/Interval=0");
         Simulation sim(source_dir + "/prm/" + c.scene + ".prm", quiet(o));
-        const auto   V0 = region_volumes(sim.state().mesh);
-        double       volume = 0, mass = 0, m0 = 0;
+        const auto   V0 = enclosed_volumes(sim.state().mesh);
+        std::vector<unsigned int> bubbles;
+        for (unsigned int r = 1; r < V0.size(); ++r)
+          if (V0[r] > 0)
+            bubbles.push_back(r);
+        double       volume = 0, mass = 0, m0 = 0, fixup = 0;
         const auto   film_mass = [](const FilmState &s) {
           double m = 0;
           for (unsigned int i = 0; i < s.mesh.n_vertices(); ++i)
@@ -397,10 +435,11 @@ namespace
           if (steps >= 1000)
             return;
           ++steps;
-          const auto V = region_volumes(s.mesh);
-          for (unsigned int r = 1; r < V.size(); ++r)
-            volume = std::max(volume, std::abs(V[r] - s.air_volume_target[r]) / V0[r]);
-          mass = std::max(mass, std::abs(film_mass(s) - m0) / m0);
+          const auto V = enclosed_volumes(s.mesh);
+          for (const unsigned int r : bubbles)
+            volume = std::max(volume, std::abs(V[r] - V0[r]) / V0[r]);
+          mass  = std::max(mass, std::abs(film_mass(s) - m0) / m0);
+          fixup = std::max(fixup, s.report.mass_fixup);
         });
         try
           {
@@ -410,10 +449,15 @@ namespace
           {
             stop = std::string(" (stopped: ") + e.what() + ")";
           }
-        const bool bubbles = V0.size() > 1;
-        check(c.scene + ": " + std::to_string(steps) + " steps, air volume drift" + (bubbles ? "" : " (no bubble)"),
-              steps >= 1000 && volume <= 1e-10, volume, "<= 1e-10" + stop);
+        check(c.scene + ": " + std::to_string(steps) + " steps, bubbles", steps >= 1000 && bubbles.size() == c.bubbles,
+              bubbles.size(), std::to_string(c.bubbles) + stop);
+        if (c.bubbles > 0)
+          check(c.scene + ": air volume drift from the start (worst bubble)", volume <= 1e-12, volume, "<= 1e-12");
         check(c.scene + ": film mass drift", mass <= 1e-12, mass, "<= 1e-12");
+        // CG stops at Linear solver/Tolerance = 1e-10 of the step's change:
+        // its residual (4.5e-13 of the mass) is what is put back.
+        if (c.flow)
+          check(c.scene + ": largest mass put-back of the flow (CG) in a step", fixup < 1e-11, fixup, "< 1e-11");
       }
   }
 

@@ -11,6 +11,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <deal.II/base/convergence_table.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -130,6 +131,30 @@ namespace lamella::testing
         out << "\n";
       }
     return p;
+  }
+
+  /// A run's film mass: the final relative drift (worst component) and,
+  /// over every step, the largest mass correction a scheme made
+  /// (StepReport::mass_fixup, relative, measured before it was applied).
+  struct MassRecord
+  {
+    double       drift = 0, fixup = 0;
+    unsigned int steps = 0;
+  };
+
+  /// Runs @p sim (a lamella::Simulation) to its end, watching every step.
+  /// A scheme that conserves mass by its form puts back only round-off:
+  /// the fixup is what shows it, the drift after the put-back does not.
+  template <class Simulation>
+  MassRecord run_watching_mass(Simulation &sim)
+  {
+    MassRecord record;
+    sim.observe_steps([&record](const auto &state) {
+      record.fixup = std::max(record.fixup, state.report.mass_fixup);
+      ++record.steps;
+    });
+    record.drift = sim.run().final.mass_drift;
+    return record;
   }
 
   /// Runs the cases named on the command line (all when none is named). A

@@ -80,6 +80,14 @@ namespace lamella
                         "and time (backward euler only), not exactly at rest on the "
                         "exponential, and a new factorisation every step (Linear "
                         "solver/Method = direct, lumped mass). Measured in doc/flow.md.");
+      prm.declare_entry("Mass put-back", "true", dealii::Patterns::Bool(),
+                        "Put back, per film component, the mass a step's round-off "
+                        "created or lost (the linear solve's residual, TR-BDF2's "
+                        "combination of its stages, the upwind solve), so that none "
+                        "accumulates; its size is reported every step (diagnostics.csv "
+                        "mass_fixup) and a solve that leaves more than 1e-9 of the mass "
+                        "stops the run either way. 'false' for testing only: shows that "
+                        "the scheme itself conserves mass, without the put-back.");
       prm.leave_subsection();
     }
 
@@ -92,6 +100,7 @@ namespace lamella
                  : integration == "tr-bdf2"   ? Method::tr_bdf2
                                               : Method::backward_euler;
         upwind = prm.get("Thickness flux") == "upwind";
+        put_back = prm.get_bool("Mass put-back");
         if (upwind && method != Method::backward_euler)
           prm.fail("Thickness flux", "the upwind flux is positive only with Time integration = "
                                      "backward euler (the second-order forms do not preserve "
@@ -410,9 +419,10 @@ namespace lamella
       for (unsigned int c = 0; c < n_components; ++c)
         if (now[c] > 0)
           largest = std::max(largest, std::abs(target[c] / now[c] - 1));
-      for (unsigned int i = 0; i < fem.n_dofs(); ++i)
-        if (now[component[i]] > 0)
-          state.thickness[i] *= target[component[i]] / now[component[i]];
+      if (put_back)
+        for (unsigned int i = 0; i < fem.n_dofs(); ++i)
+          if (now[component[i]] > 0)
+            state.thickness[i] *= target[component[i]] / now[component[i]];
       state.report.mass_fixup = std::max(state.report.mass_fixup, largest);
     }
 
@@ -421,7 +431,8 @@ namespace lamella
     /// mass it would create. Since A 1_c = M 1_c (K 1_c = 0), adding
     /// (1_c^T r / 1_c^T M 1_c) 1_c removes it exactly. With the tolerance
     /// relative to the step's change this is a round-off correction; its
-    /// relative size (largest over components) is returned and reported.
+    /// relative size (largest over components) is returned and reported
+    /// (measured before it is applied; without Mass put-back, only measured).
     double conserve_mass(const SurfaceFEM &fem, Vector &h) const
     {
       std::vector<double> excess(n_components, 0.), area(n_components, 0.),
@@ -437,13 +448,15 @@ namespace lamella
       for (unsigned int c = 0; c < n_components; ++c)
         if (std::abs(mass_of[c]) > 0)
           largest = std::max(largest, std::abs(excess[c] / mass_of[c]));
-      for (unsigned int i = 0; i < fem.n_dofs(); ++i)
-        h[i] += excess[component[i]] / area[component[i]];
+      if (put_back)
+        for (unsigned int i = 0; i < fem.n_dofs(); ++i)
+          h[i] += excess[component[i]] / area[component[i]];
       return largest;
     }
 
     Method                       method = Method::backward_euler;
     bool                         upwind = false;
+    bool                         put_back = true; ///< Mass put-back: apply the round-off corrections
     std::vector<Substep>         substeps;
     std::vector<unsigned int>    component;
     unsigned int                 n_components = 0;
