@@ -80,10 +80,18 @@ fi
 order=$(echo "$rows" | awk -F, 'END { print $7 }')
 awk -v p="$order" 'BEGIN { exit !(p > 1.8 && p < 2.2) }' \
   && pass "observed order in h $order in (1.8, 2.2)" || fail "observed order in h '$order', want 1.8..2.2"
+# Each run in its own study/run-K: its diagnostics.csv ends at its own step
+# count (dt 0.04, 0.02, 0.01 over 0.8 s: 20, 40, 80 steps).
+runs_ok=1
 for k in 1 2 3; do
-  [ -s "$work/wave/study/run-$k/diagnostics.csv" ] || fail "run-$k has no diagnostics.csv"
+  want=$((10 << k))
+  last=$(tail -1 "$work/wave/study/run-$k/diagnostics.csv" 2> /dev/null | cut -d, -f1)
+  if [ "$last" != "$want" ]; then
+    fail "run-$k: diagnostics.csv ends at step '$last', want $want"
+    runs_ok=0
+  fi
 done
-pass "each run in study/run-K"
+[ $runs_ok -eq 1 ] && pass "each run in study/run-K (diagnostics.csv to steps 20, 40, 80)"
 
 if command -v gnuplot > /dev/null; then
   (cd / && gnuplot "$work/wave/study/convergence.gp") 2> "$work/gp_err"

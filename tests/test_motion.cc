@@ -544,21 +544,110 @@ namespace
     return fit;
   }
 
+  /// The standard double bubble, three spherical caps meeting at 120
+  /// degrees, for air volumes V1 >= V2: outer radii r1 >= r2, centres
+  /// sqrt(r1^2 + r2^2 - r1 r2) apart, and between them a cap of radius r3 =
+  /// r1 r2 / (r1 - r2) through the same ring, bulging into bubble 1. With
+  /// the ring's plane at t from centre 1 (radius a) and the volume of a cap
+  /// of height k of a sphere of radius R, pi k^2 (3R - k) / 3: V1 = cap of
+  /// sphere 1 below the plane (k = r1 + t) less the lens between the plane
+  /// and the middle cap, V2 = cap of sphere 2 above it (k = d + r2 - t)
+  /// plus the lens. V2/V1 grows with q = r2/r1 from 0 to 1: bisection on q,
+  /// then the scale from V1. Returns {r1, r2, r3}.
+  std::array<double, 3> standard_double_bubble(double V1, double V2)
+  {
+    const auto cap = [](double R, double k) { return M_PI * k * k * (3 * R - k) / 3; };
+    // Volumes for r1 = 1, r2 = q.
+    const auto volumes = [&](double q) {
+      const double d = std::sqrt(1 + q * q - q), t = (d * d + 1 - q * q) / (2 * d), a2 = 1 - t * t;
+      double       lens = 0;
+      if (q < 1)
+        {
+          const double r3 = q / (1 - q);
+          lens            = cap(r3, r3 - std::sqrt(r3 * r3 - a2));
+        }
+      return std::array<double, 2>{{cap(1, 1 + t) - lens, cap(q, d + q - t) + lens}};
+    };
+    double lo = 1e-3, hi = 1;
+    for (unsigned int k = 0; k < 200; ++k)
+      {
+        const double q = 0.5 * (lo + hi);
+        const auto   v = volumes(q);
+        (v[1] / v[0] < V2 / V1 ? lo : hi) = q;
+      }
+    const double q = 0.5 * (lo + hi), r1 = std::cbrt(V1 / volumes(q)[0]), r2 = q * r1;
+    return {{r1, r2, r1 * r2 / (r1 - r2)}};
+  }
+
+  /// Area and liquid (the integral of the P1 thickness) of the films
+  /// between a pair of regions.
+  std::array<double, 2> film_area_and_liquid(const FilmState &state, std::array<int, 2> regions)
+  {
+    const SurfaceMesh &mesh = state.mesh;
+    std::sort(regions.begin(), regions.end());
+    std::array<double, 2> sum{};
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      {
+        auto r = mesh.regions[t];
+        std::sort(r.begin(), r.end());
+        const auto &v = mesh.triangles[t];
+        if (r != regions)
+          continue;
+        const double area = 0.5 * dealii::cross_product_3d(mesh.vertices[v[1]] - mesh.vertices[v[0]],
+                                                           mesh.vertices[v[2]] - mesh.vertices[v[0]])
+                                    .norm();
+        sum[0] += area;
+        sum[1] += area * (state.thickness[v[0]] + state.thickness[v[1]] + state.thickness[v[2]]) / 3;
+      }
+    return sum;
+  }
+
   /// A double bubble relaxing from the radical-plane start (flat film
   /// between the bubbles) to the standard double bubble: three spherical
-  /// caps with 1/r3 = 1/r1 - 1/r2 meeting at 120 degrees. Angles from the
-  /// fitted spheres at their common ring (each film's tangent there,
-  /// normal to the ring, towards the film).
+  /// caps with 1/r3 = 1/r1 - 1/r2 meeting at 120 degrees. That relation and
+  /// the angles hold for any pair of volumes; the radii are what the
+  /// bubbles' air volumes (computed here from the initial mesh) fix: the
+  /// fitted radii against the exact standard double bubble of those
+  /// volumes (standard_double_bubble). Angles from the fitted spheres at
+  /// their common ring (each film's tangent there, normal to the ring,
+  /// towards the film). And the thickness: each vertex keeps its liquid
+  /// h A as the films stretch (the relaxation's remap moves it a little
+  /// and restores it per component), so from the uniform 500 nm each film
+  /// thins or thickens by its area change, which from the flat-middle start
+  /// is a few per cent.
   void double_bubble()
   {
-    std::vector<double> h, relation_error, angle_error;
+    std::vector<double> h, relation_error, angle_error, radius_error, thickness_low, thickness_high, liquid_error,
+      area_change;
     for (const double size : {0.003, 0.0015})
       {
         Simulation       sim(source_dir + "/prm/double_bubble_relax.prm",
                              quiet({"Mesh/Bubble cluster/Mesh size=" + number(size), "Images/Interval=0"}));
+        const auto       V     = enclosed_volumes(sim.state().mesh);
+        const auto       exact = standard_double_bubble(V[1], V[2]);
+        const std::array<std::array<int, 2>, 3> films = {{{{0, 1}}, {{0, 2}}, {{1, 2}}}};
+        std::array<std::array<double, 2>, 3> start{};
+        for (unsigned int f = 0; f < 3; ++f)
+          start[f] = film_area_and_liquid(sim.state(), films[f]);
         const RunSummary s     = sim.run();
         const auto      &mesh  = sim.state().mesh;
         const SphereFit  f1 = fit_film(mesh, {{0, 1}}), f2 = fit_film(mesh, {{0, 2}}), f3 = fit_film(mesh, {{1, 2}});
+        double           worst_radius = 0;
+        for (unsigned int f = 0; f < 3; ++f)
+          worst_radius = std::max(worst_radius, std::abs((f == 0 ? f1 : f == 1 ? f2 : f3).radius / exact[f] - 1));
+        radius_error.push_back(worst_radius);
+        // Each film's area change, and its liquid.
+        double stretch = 0, liquid = 0;
+        for (unsigned int f = 0; f < 3; ++f)
+          {
+            const auto now = film_area_and_liquid(sim.state(), films[f]);
+            stretch        = std::max(stretch, std::abs(now[0] / start[f][0] - 1));
+            liquid         = std::max(liquid, std::abs(now[1] / start[f][1] - 1));
+          }
+        liquid_error.push_back(liquid);
+        area_change.push_back(stretch);
+        thickness_low.push_back(s.final.min_thickness_nm);
+        thickness_high.push_back(s.final.max_thickness_nm);
         const double     curvature = 1 / f2.radius - 1 / f1.radius;
         relation_error.push_back(std::abs(1 / f3.radius - curvature) / curvature);
         // The ring where the outer spheres meet.
@@ -594,11 +683,17 @@ namespace
         std::cout << "  mesh size " << size << " (" << mesh.n_vertices() << " vertices): r1 = " << f1.radius
                   << ", r2 = " << f2.radius << ", r3 = " << f3.radius << " (flat at the start), 1/r2 - 1/r1 = " << curvature << ", 1/r3 = " << 1 / f3.radius << "; fit rms "
                   << std::max({f1.rms, f2.rms, f3.rms}) << " m; max normal speed " << s.final.max_normal_speed
-                  << " m/s; angles within " << worst << " deg of 120\n";
+                  << " m/s; angles within " << worst << " deg of 120\n"
+                  << "    air volumes " << V[1] << ", " << V[2] << " m^3: exact standard double bubble r1 = "
+                  << exact[0] << ", r2 = " << exact[1] << ", r3 = " << exact[2] << " (fits within " << worst_radius
+                  << "); thickness " << s.final.min_thickness_nm << " .. " << s.final.max_thickness_nm
+                  << " nm; films' areas changed by up to " << stretch << ", their liquid by " << liquid << "\n";
       }
     const auto p = convergence_table("Double bubble: |1/r3 - (1/r2 - 1/r1)| / (1/r2 - 1/r1) after relaxing",
                                      "motion_double_bubble.csv", "refinement", h, relation_error,
-                                     {{"max_angle_error_deg", angle_error}}, "relative_error");
+                                     {{"max_angle_error_deg", angle_error}, {"radius_error", radius_error},
+                                      {"min_thickness_nm", thickness_low}, {"max_thickness_nm", thickness_high}},
+                                     "relative_error");
     check("double bubble: 1/r3 = 1/r1 - 1/r2 within 0.5 % on the finer mesh", relation_error.back() < 5e-3,
           relation_error.back(), "< 5e-3 (1 at the flat start)");
     check("double bubble: films meet at 120 degrees within 0.1 degree", angle_error.back() < 0.1, angle_error.back(),
@@ -606,6 +701,29 @@ namespace
     check("double bubble: both errors fall with the mesh", relation_error[1] < relation_error[0] &&
                                                              angle_error[1] < angle_error[0],
           relation_error[1] / relation_error[0], "< 1");
+    // (The polyhedra hold the initial mesh's volumes, a little below the
+    // spheres': the radii converge at second order, 1.7e-3 -> 4.4e-4.)
+    check("double bubble: fitted radii against the exact standard double bubble of the air volumes, on the finer "
+          "mesh",
+          radius_error.back() < 1e-3, radius_error.back(), "< 1e-3 (relative, worst of r1, r2, r3)");
+    check("double bubble: the radius error falls with the mesh", radius_error[1] < radius_error[0],
+          radius_error[1] / radius_error[0], "< 1");
+    // Without flow each vertex keeps its liquid: only the ring's vertices,
+    // shared by three films, and the relaxation's remap move a little
+    // between the films.
+    check("double bubble: each film keeps its liquid (worst film, both meshes)",
+          std::max(liquid_error[0], liquid_error[1]) < 0.01, std::max(liquid_error[0], liquid_error[1]),
+          "< 1 % (the films' areas change by " + text(area_change.back()) + ")");
+    // The films stretch by at most 2.4 % from the flat-middle start, so the
+    // thickness should stay within a few per cent of 500 nm; next to the
+    // ring, which slides ~0.3 mm along the larger bubble's film (a fifth of
+    // a cell) while vertices move normally, it departs by up to 23 % / 39 %
+    // (mesh, not physics: it grows with refinement). Bounded so that no
+    // vertex's area halved or grew by half.
+    check("double bubble: thickness range, both meshes (from a uniform 500 nm)",
+          std::min(thickness_low[0], thickness_low[1]) > 250 && std::max(thickness_high[0], thickness_high[1]) < 750,
+          text(std::min(thickness_low[0], thickness_low[1])) + " .. " +
+            text(std::max(thickness_high[0], thickness_high[1])) + " nm (expected within 250 .. 750)");
   }
 
   /// The film's weight: a free bubble falls at g (tension and air pressure

@@ -160,6 +160,31 @@ namespace
                   0.005, 40);
   }
 
+  /// The coupled scheme's options: the second-order forms read the last
+  /// step's thickness rate (the midpoint extrapolation) and the velocity
+  /// before the forces; the upwind flux refactors every step. A stirred
+  /// start, so the flow and the rate are far from zero at the checkpoint.
+  void coupled_option(const std::string &label, const std::string &option, double dt)
+  {
+    bit_identical("newton_pattern (coupled, " + label + ", stirred)", source + "/prm/newton_pattern.prm",
+                  {option, "Initial conditions/Velocity=0.05*sin(31.4*z); 0; 0.05*sin(31.4*x)"}, dt, 40);
+  }
+
+  void flow_trapezoidal()
+  {
+    coupled_option("trapezoidal", "Coupled scheme/Time integration=trapezoidal", 0.002);
+  }
+
+  void flow_tr_bdf2()
+  {
+    coupled_option("tr-bdf2", "Coupled scheme/Time integration=tr-bdf2", 0.005);
+  }
+
+  void flow_upwind()
+  {
+    coupled_option("upwind flux", "Coupled scheme/Thickness flux=upwind", 0.05);
+  }
+
   void flow_split()
   {
     bit_identical("newton_pattern (split, pressure field)", source + "/prm/newton_pattern.prm",
@@ -344,6 +369,9 @@ int main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
   return run_cases(argc, argv,
                    {{"flow_coupled", flow_coupled},
+                    {"flow_trapezoidal", flow_trapezoidal},
+                    {"flow_tr_bdf2", flow_tr_bdf2},
+                    {"flow_upwind", flow_upwind},
                     {"flow_split", flow_split},
                     {"flow_bfecc_sphere", flow_bfecc_sphere},
                     {"waves_crank_nicolson", waves_crank_nicolson},
