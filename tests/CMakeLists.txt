@@ -62,7 +62,7 @@ add_test(NAME runner_rejects_unknown_case
   COMMAND sh -c "\"$1\" bogus_case > /dev/null; [ $? -ne 0 ]" sh $<TARGET_FILE:test_waves>)
 lamella_test_program(test_flow draining_equilibrium draining_transient mass stability subsonic evaporation
   strong_drag thin_film solver_tolerance split_wave_velocity rest_state spurious_velocity pressure_form_mass
-  second_order_time positivity)
+  second_order_time tr_bdf2_constant positivity)
 
 add_executable(test_render render_test.cc)
 target_link_libraries(test_render lamella_core)

@@ -20,6 +20,8 @@
 #include <sstream>
 #include <tuple>
 
+#include <unistd.h>
+
 using namespace lamella;
 using namespace lamella::testing;
 
@@ -228,6 +230,104 @@ namespace
         check("tr-bdf2 more accurate than backward euler at 100 steps", bdf[0] < 0.2 * euler[0], bdf[0] / euler[0],
               "< 0.2");
       }
+  }
+
+  /// The stability function of one step of each time integration for the
+  /// drag mode u' = -gamma u, z = -gamma dt: backward Euler 1/(1 - z),
+  /// trapezoidal (1 + z/2)/(1 - z/2), and TR-BDF2 with first stage g: the
+  /// trapezoidal rule over g dt, then y+ = (y1 - (1-g)^2 y)/(g(2-g)) + w z y+,
+  /// w = (1-g)/(2-g).
+  double drag_step(const std::string &integration, double z, double g = 2 - std::sqrt(2.))
+  {
+    if (integration == "backward euler")
+      return 1 / (1 - z);
+    if (integration == "trapezoidal")
+      return (1 + z / 2) / (1 - z / 2);
+    const double y1 = (1 + g * z / 2) / (1 - g * z / 2), w = (1 - g) / (2 - g);
+    return (y1 - (1 - g) * (1 - g)) / (g * (2 - g)) / (1 - w * z);
+  }
+
+  /// TR-BDF2's constant g = 2 - sqrt 2 (issue 16): it fixes the method's
+  /// error constant and its damping of stiff modes, which a drag mode shows
+  /// alone. On a prism tube (a closed polygon of flat facets, open at both
+  /// ends) the azimuthal flow of uniform speed has zero weak divergence to
+  /// round-off (unfolded about the tube's edges it is one uniform field,
+  /// parallel to the wires), so with a uniform film and no gravity h stays
+  /// uniform and one step multiplies u by the stability function R(z) of
+  /// the drag, z = -gamma dt. Measured against R for each integration at
+  /// z = -0.1 (the error constant (R - e^z)/z^3) and z = -3, -50 (stiff:
+  /// R ~ K/z with K = (1 + (1-g)^2)/(g(1-g)) for TR-BDF2 as z -> -inf), to
+  /// 1e-10. The constant is where both are smallest, so they move little
+  /// near it, but far more than 1e-10: g = 1/2 is 3 % off in the error
+  /// constant and in R(-50), g = 1 - 1/sqrt 2 (SDIRK's) 44 % in R(-50).
+  void tr_bdf2_constant()
+  {
+    const std::string dir = (std::filesystem::temp_directory_path() /
+                             ("lamella-drag-" + std::to_string(::getpid()))).string();
+    std::filesystem::create_directories(dir);
+    {
+      // 12 facets of a 2 cm tube, 4 cm high, 4 rows.
+      std::ofstream obj(dir + "/tube.obj");
+      obj.precision(17); // flat facets: no rounding of the vertices
+      const unsigned int sides = 12, rows = 4;
+      for (unsigned int j = 0; j <= rows; ++j)
+        for (unsigned int i = 0; i < sides; ++i)
+          obj << "v " << 0.02 * std::cos(2 * M_PI * i / sides) << " " << 0.02 * std::sin(2 * M_PI * i / sides) << " "
+              << 0.04 * j / rows << "\n";
+      for (unsigned int j = 0; j < rows; ++j)
+        for (unsigned int i = 0; i < sides; ++i)
+          {
+            const unsigned int a = j * sides + i + 1, b = j * sides + (i + 1) % sides + 1;
+            obj << "f " << a << " " << b << " " << b + sides << "\nf " << a << " " << b + sides << " " << a + sides
+                << "\n";
+          }
+    }
+    const double dt = 0.01, g_exact = 2 - std::sqrt(2.);
+    for (const std::string integration : {"backward euler", "trapezoidal", "tr-bdf2"})
+      for (const double z : {-0.1, -3., -50.})
+        {
+          Simulation sim(newton, quiet({"Mesh/Source=file", "Mesh/File/File name=" + dir + "/tube.obj",
+                                        "Physics/Gravity=0, 0, 0", "Advection/Method=none",
+                                        "Initial conditions/Thickness=500", "Initial conditions/Velocity=-y; x; 0",
+                                        "Analytic solution/Thickness=", "Film flow/Damping rate=" + number(-z / dt),
+                                        "Coupled scheme/Time integration=" + integration,
+                                        "Simulation/Time step=" + number(dt), "Simulation/End time=" + number(dt)}));
+          const std::vector<Tangent> u0 = sim.state().velocity;
+          sim.run();
+          // Per triangle: u+ along u0, |u+| / |u0|; the worst departure
+          // from R over the triangles, and from a uniform film.
+          const double exact = drag_step(integration, z);
+          double       worst = 0, ratio = 0;
+          for (unsigned int t = 0; t < u0.size(); ++t)
+            {
+              ratio = sim.state().velocity[t] * u0[t] / u0[t].norm_square();
+              worst = std::max({worst, std::abs(ratio / exact - 1),
+                                (sim.state().velocity[t] - ratio * u0[t]).norm() / u0[t].norm()});
+            }
+          const double h_range = sim.state().thickness.linfty_norm() - *std::min_element(sim.state().thickness.begin(),
+                                                                                            sim.state().thickness.end());
+          std::string label = integration + ", z = " + text(z) + ": one step multiplies u by R(z) = " + text(exact);
+          if (integration == "tr-bdf2")
+            label += " (g = 1/2 would give " + text(drag_step(integration, z, 0.5)) + ", g = 1 - 1/sqrt 2 " +
+                     text(drag_step(integration, z, 1 - 1 / std::sqrt(2.))) + ")";
+          check(label, worst < 1e-10 && h_range < 1e-12 * 500e-9, worst, "< 1e-10 (relative; h uniform to 1e-12)");
+          if (integration == "tr-bdf2" && z == -0.1)
+            {
+              const double e = std::exp(z), measured = (ratio - e) / (z * z * z), expected = (exact - e) / (z * z * z);
+              std::cout << "  tr-bdf2 error constant (R - e^z)/z^3 at z = -0.1: " << measured << " (g = 2 - sqrt 2: "
+                        << expected << "; g = 1/2: " << (drag_step(integration, z, 0.5) - e) / (z * z * z)
+                        << "; trapezoidal: " << (drag_step("trapezoidal", z) - e) / (z * z * z) << ")\n";
+              check("tr-bdf2: error constant of g = 2 - sqrt 2", std::abs(measured / expected - 1) < 1e-6, measured,
+                    text(expected) + " +- 1e-6 (relative)");
+            }
+          if (integration == "tr-bdf2" && z == -50.)
+            {
+              const double K = (1 + (1 - g_exact) * (1 - g_exact)) / (g_exact * (1 - g_exact));
+              std::cout << "  tr-bdf2 stiff damping: R(-50) * (-50) = " << ratio * z << " (K = " << K
+                        << " as z -> -inf; backward euler 1)\n";
+            }
+        }
+    std::filesystem::remove_all(dir);
   }
 
   /// Issue 9 item 3: the upwind (positivity-preserving) thickness flux.
@@ -950,5 +1050,6 @@ int main(int argc, char **argv)
                     {"spurious_velocity", spurious_velocity},
                     {"pressure_form_mass", pressure_form_mass},
                     {"second_order_time", second_order_time},
+                    {"tr_bdf2_constant", tr_bdf2_constant},
                     {"positivity", positivity}});
 }
