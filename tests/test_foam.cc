@@ -14,6 +14,7 @@
 
 #include "test_support.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -34,10 +35,18 @@ namespace
     std::vector<unsigned int>   film; ///< per triangle
     std::vector<Tangent>        out;  ///< per film: the direction away from the border
 
-    explicit Fan(unsigned int n)
+    /// @p alternate: the rows of squares along the border alternately half
+    /// and one and a half cells high (border edges of unequal lengths).
+    explicit Fan(unsigned int n, bool alternate = false)
     {
       const std::vector<double> angles = {0, 2 * M_PI / 3, 4 * M_PI / 3};
       mesh = film_fan({0, 0, 0}, Tangent{{0, 0, width}}, angles, width, n, n);
+      if (alternate)
+        for (auto &x : mesh.vertices)
+          {
+            const long j = std::lround(x[2] / width * n);
+            x[2]         = width / n * (j % 2 ? j - 0.5 : j);
+          }
       validate_and_orient(mesh, "fan");
       fem  = std::make_unique<SurfaceFEM>(mesh);
       film = fem->junctions()->film_of_triangle;
@@ -120,6 +129,71 @@ namespace
       }
   }
 
+  /// A border vertex takes the films flowing into the border by their
+  /// share of the flux through the border edges at it, each edge weighted
+  /// by its length (the flux through the half-edges next to the vertex).
+  /// Border edges alternately 0.5 and 1.5 cells long, the inflow films'
+  /// speeds alternating by row (A: U on short rows, 2U on long ones; B the
+  /// other way): film A's share at a vertex is (L_b a_b + L_a a_a) / (the
+  /// same summed over A and B), 7/12 or 5/12, where equal weights give 1/2.
+  /// With h = 1 in A and 4 in B and the traces landing two cells out,
+  /// h = 1 + 3 (B's share) at the vertex.
+  void junction_border_weights(const Fan &fan, unsigned int n)
+  {
+    const double cell = width / n, U = 0.01;
+    // Row parity of a triangle from its lowest vertex: short rows start at
+    // an even multiple of the cell.
+    const auto short_row = [&](unsigned int t) {
+      double z = 1e300;
+      for (const unsigned int v : fan.mesh.triangles[t])
+        z = std::min(z, fan.mesh.vertices[v][2]);
+      return std::fmod(z / cell + 0.25, 2.) < 0.5;
+    };
+    const auto speed = [&](unsigned int film, bool is_short) {
+      return film == 2 ? 3 * U : ((film == 0) == is_short ? U : 2 * U);
+    };
+    std::vector<Tangent> u(fan.mesh.n_triangles());
+    for (unsigned int t = 0; t < u.size(); ++t)
+      u[t] = (fan.film[t] == 2 ? 1. : -1.) * speed(fan.film[t], short_row(t)) * fan.out[fan.film[t]];
+    const double dt = 2 * cell / U;
+    SemiLagrangianAdvection advection(*fan.fem);
+    advection.prepare(u, dt, AdvectionScheme::semi_lagrangian);
+    Vector h(fan.fem->n_dofs()), advected;
+    for (unsigned int v = 0; v < h.size(); ++v)
+      h[v] = fan.film_of_vertex(v) == 0 ? 1 : (fan.film_of_vertex(v) == 1 ? 4 : 0);
+    advection.advect(h, advected);
+
+    std::vector<double> z; // the border's vertices, bottom to top
+    for (unsigned int v = 0; v < h.size(); ++v)
+      if (Fan::distance(fan.mesh.vertices[v]) < 1e-12)
+        z.push_back(fan.mesh.vertices[v][2]);
+    std::sort(z.begin(), z.end());
+    double       worst = 0, spread = 0;
+    unsigned int count = 0;
+    for (unsigned int v = 0; v < h.size(); ++v)
+      {
+        const auto &p = fan.mesh.vertices[v];
+        if (Fan::distance(p) > 1e-12)
+          continue;
+        const unsigned int j = std::lower_bound(z.begin(), z.end(), p[2] - 1e-12) - z.begin();
+        if (j < 2 || j + 2 >= z.size())
+          continue; // the wires' corners
+        const double below = z[j] - z[j - 1], above = z[j + 1] - z[j];
+        const bool   below_short = below < cell;
+        std::array<double, 2> flux{};
+        for (const unsigned int film : {0u, 1u})
+          flux[film] = below * speed(film, below_short) + above * speed(film, !below_short);
+        const double expected = (flux[0] * 1 + flux[1] * 4) / (flux[0] + flux[1]);
+        worst  = std::max(worst, std::abs(advected[v] - expected));
+        spread = std::max(spread, std::abs(expected - 2.5));
+        ++count;
+      }
+    check("border vertices on unequal border edges (" + std::to_string(count) +
+            "): h = A's share + 4 x B's, shares by the length-weighted flux (" + text(2.5 - spread) + " or " +
+            text(2.5 + spread) + "; 2.5 with equal weights)",
+          count > 0 && spread > 0.2 && worst < 1e-12, worst, "< 1e-12");
+  }
+
   /// Two films flowing into the border (speeds 2U and U), one out of it
   /// (3U): a back-trace from the outflow film that crosses the border
   /// splits 2/3 : 1/3 (eq. 29), so a vertex there takes 2/3 h_A + 1/3 h_B,
@@ -180,6 +254,7 @@ namespace
     check("outflow film: branched P0 vectors = 5/3 U away from the border, in its plane (" +
             std::to_string(branched) + " triangles)",
           branched > 0 && vector_error < 1e-12, vector_error, "< 1e-12 (relative)");
+    junction_border_weights(Fan(n, true), n);
   }
 
   /// A blob carried by one film into a border where the flow leaves into
