@@ -19,6 +19,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <set>
 
 using namespace lamella;
@@ -726,6 +727,60 @@ namespace
             text(std::max(thickness_high[0], thickness_high[1])) + " nm (expected within 250 .. 750)");
   }
 
+  /// A vertex on a Plateau border moves in the plane normal to the border
+  /// (its normal space has dimension 2: the films' tension may pull it
+  /// along the border, but the border is no film and moving it along
+  /// itself is a tangential, not a normal, motion); a film vertex along its
+  /// normal (1). On the double bubble's ring, five steps without tangential
+  /// relaxation: every border vertex's displacement has no component along
+  /// the border (the chord between its two border neighbours, found here
+  /// from the edges with three films), while the ring does move and its
+  /// vertices move in more than one direction of that plane.
+  void border_normal_space()
+  {
+    Simulation sim(source_dir + "/prm/double_bubble_relax.prm",
+                   quiet({"Normal motion/Tangential relaxation=0", "Simulation/End time=0.01", "Images/Interval=0"}));
+    const SurfaceMesh &mesh = sim.state().mesh;
+    std::map<std::pair<unsigned int, unsigned int>, unsigned int> films_on_edge;
+    for (const auto &t : mesh.triangles)
+      for (unsigned int k = 0; k < 3; ++k)
+        ++films_on_edge[std::minmax(t[k], t[(k + 1) % 3])];
+    std::vector<std::vector<unsigned int>> neighbours(mesh.n_vertices());
+    for (const auto &[edge, films] : films_on_edge)
+      if (films >= 3)
+        {
+          neighbours[edge.first].push_back(edge.second);
+          neighbours[edge.second].push_back(edge.first);
+        }
+    std::vector<unsigned int> border;
+    for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
+      if (neighbours[i].size() == 2)
+        border.push_back(i);
+    std::vector<dealii::Point<3>> before = mesh.vertices;
+    double along = 0, largest = 0, axial = 0, radial = 0;
+    sim.observe_steps([&](const FilmState &s) {
+      for (const unsigned int i : border)
+        {
+          Tangent t = before[neighbours[i][1]] - before[neighbours[i][0]];
+          t /= t.norm();
+          const Tangent d = s.mesh.vertices[i] - before[i];
+          along           = std::max(along, std::abs(d * t) / d.norm());
+          largest         = std::max(largest, d.norm());
+          // The ring's axis is x: its vertices move both along it and radially.
+          axial  = std::max(axial, std::abs(d[0]));
+          radial = std::max(radial, std::hypot(d[1], d[2]));
+        }
+      before = s.mesh.vertices;
+    });
+    sim.run();
+    check("double bubble ring (" + std::to_string(border.size()) +
+            " border vertices, 5 steps): displacement along the border, relative",
+          border.size() > 20 && largest > 0 && along < 1e-10, along, "< 1e-10");
+    check("the ring moves in its normal plane (largest step, axial and radial parts)",
+          largest > 1e-7 && axial > 0.1 * largest && radial > 0.1 * largest,
+          text(largest) + " m (" + text(axial) + " axial, " + text(radial) + " radial)");
+  }
+
   /// The film's weight: a free bubble falls at g (tension and air pressure
   /// exert no net force on it); with Normal motion/Weight = false it stays.
   void weight()
@@ -768,5 +823,6 @@ int main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
   return run_cases(argc, argv, {{"catenoid", catenoid}, {"oscillation", oscillation},
                                 {"stability_limit", stability_limit}, {"volume_and_mass", volume_and_mass},
-                                {"stability_map", stability_map}, {"double_bubble", double_bubble}, {"weight", weight}});
+                                {"stability_map", stability_map}, {"double_bubble", double_bubble},
+                                {"border_normal_space", border_normal_space}, {"weight", weight}});
 }
