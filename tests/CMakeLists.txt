@@ -74,7 +74,8 @@ lamella_test_program(test_advection translation trajectory rotation_scalar rotat
 lamella_test_program(test_foam junction_constant junction_split junction_blob foam_mass three_films_equilibrium
   fill_from_junction continuity foam_waves foam_solvers)
 lamella_test_program(test_output thickness_rate hdf5_velocity)
-lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble border_normal_space weight)
+lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble border_normal_space
+  volume_correction_weights weight)
 
 # A fresh build directory has no timing history: CTest is told which tests
 # are long (seconds, measured with ctest -j2) so that it starts them first

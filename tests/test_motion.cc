@@ -781,6 +781,73 @@ namespace
           text(largest) + " m (" + text(axial) + " axial, " + text(radial) + " radial)");
   }
 
+  /// The volume correction is a pressure impulse: a step that must change
+  /// a bubble's air volume moves vertex i by (lambda / m_i) P_i grad_i V,
+  /// m_i = rho h_i A_i its film mass, so a thin film gives way more than a
+  /// thick one (as it would to the air pressure). A bubble at rest with no
+  /// tension, 500 nm above its equator and 2000 nm below, told to grow by
+  /// 1e-5 of its volume in one step: the only motion is the correction.
+  /// Here, from the mesh alone, grad_i V = (1/3) sum of |T| n_T over the
+  /// triangles at i and A_i = sum |T| / 3: the displacement is along
+  /// grad_i V with one lambda = m_i (d_i . g_i) / |g_i|^2 for all vertices,
+  /// the thin half moving 4 x as far as the thick one.
+  void volume_correction_weights()
+  {
+    const std::string              scene = source_dir + "/prm/oscillating_bubble.prm";
+    const std::vector<std::string> base  = {"Physics/Surface tension=0", "Mesh/Displacement=0; 0; 0",
+                                           "Mesh/Icosphere/Refinement level=3",
+                                           "Initial conditions/Thickness=z > 0 ? 500 : 2000", "Images/Interval=0"};
+    double V0 = 0;
+    {
+      Simulation probe(scene, quiet(base));
+      V0 = enclosed_volumes(probe.state().mesh)[1];
+    }
+    auto o = base;
+    // The target grows linearly over 10 steps: 1e-5 of the volume in the first.
+    o.insert(o.end(), {"Normal motion/Bubble volumes=1: " + number(V0 * (1 + 1e-4)),
+                       "Normal motion/Volume change time=1e-4", "Simulation/End time=1e-5"});
+    Simulation sim(scene, quiet(o));
+    const FilmState &s0   = sim.state();
+    const auto       x0   = s0.mesh.vertices;
+    const Vector     h0   = s0.thickness;
+    const double     rho  = s0.material.density;
+    std::vector<Tangent> g(x0.size());
+    std::vector<double>  area(x0.size(), 0.);
+    for (const auto &t : s0.mesh.triangles)
+      {
+        const Tangent twice = dealii::cross_product_3d(x0[t[1]] - x0[t[0]], x0[t[2]] - x0[t[0]]);
+        for (const unsigned int i : t)
+          {
+            g[i] += twice / 6;
+            area[i] += twice.norm() / 6;
+          }
+      }
+    sim.run();
+    const double V1 = enclosed_volumes(sim.state().mesh)[1];
+    double       lo = 1e300, hi = -1e300, off = 0;
+    std::array<double, 2> give{}, count{}; // thin, thick half
+    for (unsigned int i = 0; i < x0.size(); ++i)
+      {
+        const Tangent d      = sim.state().mesh.vertices[i] - x0[i];
+        const double  lambda = rho * h0[i] * area[i] * (d * g[i]) / g[i].norm_square();
+        lo                   = std::min(lo, lambda);
+        hi                   = std::max(hi, lambda);
+        off                  = std::max(off, (d - (d * g[i]) / g[i].norm_square() * g[i]).norm() / d.norm());
+        // Per unit of grad_i V / A_i (which varies a little over the mesh).
+        const unsigned int half = h0[i] < 1e-6 ? 0 : 1;
+        give[half] += d.norm() * area[i] / g[i].norm();
+        ++count[half];
+      }
+    const double ratio = (give[0] / count[0]) / (give[1] / count[1]);
+    std::cout << "  air volume grew by " << V1 / V0 - 1 << "; lambda " << lo << " .. " << hi << "\n";
+    check("the bubble grew by its target (1e-5)", std::abs((V1 / V0 - 1) / 1e-5 - 1) < 1e-8, V1 / V0 - 1, "1e-5");
+    check("displacement along grad V (relative part across it)", off < 1e-6, off, "< 1e-6");
+    check("one lambda for all vertices: displacement = (lambda / m_i) grad_i V (spread, relative)",
+          (hi - lo) / hi < 1e-6, (hi - lo) / hi, "< 1e-6");
+    check("the thin half gives way 4 x as far as the thick one (mean, per unit of grad_i V / A_i)",
+          std::abs(ratio - 4) < 1e-6, ratio, "4");
+  }
+
   /// The film's weight: a free bubble falls at g (tension and air pressure
   /// exert no net force on it); with Normal motion/Weight = false it stays.
   void weight()
@@ -824,5 +891,6 @@ int main(int argc, char **argv)
   return run_cases(argc, argv, {{"catenoid", catenoid}, {"oscillation", oscillation},
                                 {"stability_limit", stability_limit}, {"volume_and_mass", volume_and_mass},
                                 {"stability_map", stability_map}, {"double_bubble", double_bubble},
-                                {"border_normal_space", border_normal_space}, {"weight", weight}});
+                                {"border_normal_space", border_normal_space},
+                                {"volume_correction_weights", volume_correction_weights}, {"weight", weight}});
 }
