@@ -169,7 +169,7 @@ set xlabel "cells per side of each film"
 set ylabel "RMS error [nm]"
 set xrange [6:80]
 set key inside bottom left
-plot "doc/data/foam_three_films_equilibrium.csv" every ::1 using 1:2 with linespoints lw 2 title "draining equilibrium h0 exp(-z/l), coupled", \
+plot "doc/data/foam_three_films_equilibrium.csv" every ::1 using 1:2 with linespoints lw 2 title "draining equilibrium h0 exp(-z/l), coupled (films of different sizes)", \
      "doc/data/foam_waves_symm.csv" every ::1 using 1:2 with linespoints lw 2 title "thickness wave, symmetric mode", \
      "doc/data/foam_waves_mode.csv" every ::1 using 1:2 with linespoints lw 2 title "thickness wave, mode (1, -1, 0)", \
      600*x**-2 with lines dt 2 lc "gray" title "order 2"

@@ -81,9 +81,9 @@ lamella_test_program(test_motion catenoid oscillation stability_limit volume_and
 # are long (seconds, measured with ctest -j2) so that it starts them first
 # and no long test is left running alone at the end.
 foreach(entry test_motion.catenoid:78 test_motion.oscillation:77 cli:74 kill_resume:47 study:38
-              test_motion.double_bubble:35 test_motion.volume_and_mass:34 test_foam.continuity:31
+              test_motion.double_bubble:37 test_motion.volume_and_mass:34 test_foam.continuity:31
               test_flow.rest_state:19 interruption:18 test_motion.stability_map:17 full_disk:16
-              test_flow.stability:16 test_foam.three_films_equilibrium:15 test_foam.foam_mass:15)
+              test_flow.stability:16 test_foam.three_films_equilibrium:15 test_foam.foam_mass:15 test_flow.mass:20)
   string(REPLACE ":" ";" pair ${entry})
   list(GET pair 0 test)
   list(GET pair 1 seconds)

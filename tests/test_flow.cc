@@ -14,6 +14,7 @@
 
 #include <deal.II/base/function_parser.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -448,7 +449,11 @@ namespace
     std::ofstream csv(results_file("mass_drift.csv"));
     csv << "case,relative_drift_1000_steps,largest_fixup_per_step\n";
     const auto record = [&](const std::string &name, const MassRecord &m) {
-      csv << name << "," << m.drift << "," << m.fixup << "\n";
+      std::string key = name; // a CSV cell: words joined by '_'
+      for (char &c : key)
+        c = (c == ' ' || c == ',' || c == '-') ? '_' : c;
+      key.erase(std::unique(key.begin(), key.end(), [](char a, char b) { return a == '_' && b == '_'; }), key.end());
+      csv << key << "," << m.drift << "," << m.fixup << "\n";
       check(name + ": 1000 steps", m.steps == 1000, m.steps, "1000");
     };
     for (const std::string advection : {"semi-lagrangian", "bfecc"})

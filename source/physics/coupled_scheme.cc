@@ -49,6 +49,11 @@ namespace lamella
   ///   The matrix is an M-matrix with columns summing to the lumped mass,
   ///   so h >= 0 gives h+ >= 0 at any dt and Mach number, and the mass is
   ///   conserved; first order, and a new factorisation every step.
+  /// - mass put-back (default on): what round-off leaves of the mass each
+  ///   step (the solve's residual, TR-BDF2's combination, the upwind solve)
+  ///   is put back per component and reported (StepReport::mass_fixup, as
+  ///   measured before it is applied); off, it is only measured, so a test
+  ///   can see that the scheme conserves mass by its form.
   class CoupledScheme : public FlowScheme
   {
   public:
