@@ -354,10 +354,12 @@ namespace
   void three_films_equilibrium()
   {
     const std::string films = source_dir + "/prm/three_films.prm";
-    // Film k: width W_k (1 - a_k z/L), 0 <= z <= L; which film a point is
-    // in from its side of the border (film 0 along +y, 1 at x < 0, 2 at x > 0).
+    // Film k: width W_k (1 - a_k z/L), 0 <= z <= L; film 0 along +y, 1 at
+    // x < 0, 2 at x > 0 (which film a point is in, from its side).
     const double                L = 0.1, g = 9.81, H = 500e-9;
     const std::array<double, 3> W = {{0.1, 0.05, 0.1}}, a = {{0, 0, 0.6}};
+    // The frame's films scaled away from the border: film 1 by 1/2, film 2
+    // by 1 - 0.6 z/L (the same expression for x and y, @ the coordinate).
     const std::string           shape = "x < -1e-9 ? -0.5*@ : (x > 1e-9 ? -6*z*@ : 0)";
     const auto with = [&](const std::string &v) {
       std::string e = shape;
@@ -366,7 +368,9 @@ namespace
       return e;
     };
     const std::string displacement = "Mesh/Displacement=" + with("x") + "; " + with("y") + "; 0";
-    const auto film_of = [](const dealii::Point<3> &centroid) { return centroid[0] < -1e-9 ? 1 : (centroid[0] > 1e-9 ? 2 : 0); };
+    const auto film_of = [](const dealii::Point<3> &centroid) {
+      return centroid[0] < -1e-9 ? 1 : (centroid[0] > 1e-9 ? 2 : 0);
+    };
 
     // The exact equilibrium: h0 from the total liquid H sum_k A_k, film k's
     // liquid h0 E_k, with A_k = int w_k dz and E_k = int w_k exp(-z/l) dz.
