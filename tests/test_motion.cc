@@ -22,6 +22,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <random>
 #include <set>
 
@@ -374,29 +375,67 @@ namespace
           estimates[4] / estimates[3], "4");
   }
 
+  /// Air volume of every region from the mesh alone, by the divergence
+  /// theorem with the field (0, 0, z): V_r = sum of |T| n_z z_T over the
+  /// films around r, n = (x1 - x0) x (x2 - x0) / 2|T| pointing out of
+  /// regions[t][0] (exact on flat triangles; the code sums tetrahedra).
+  std::vector<double> enclosed_volumes(const SurfaceMesh &mesh)
+  {
+    int n = 0;
+    for (const auto &r : mesh.regions)
+      n = std::max({n, r[0] + 1, r[1] + 1});
+    std::vector<double> volume(n, 0.);
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      {
+        const auto &v = mesh.triangles[t];
+        const auto &x = mesh.vertices;
+        const auto  r = mesh.regions[t];
+        if (r[0] == r[1])
+          continue;
+        const double flux = 0.5 * dealii::cross_product_3d(x[v[1]] - x[v[0]], x[v[2]] - x[v[0]])[2] *
+                            (x[v[0]][2] + x[v[1]][2] + x[v[2]][2]) / 3;
+        if (r[0] >= 0)
+          volume[r[0]] += flux;
+        if (r[1] >= 0)
+          volume[r[1]] -= flux;
+      }
+    return volume;
+  }
+
   /// Air volume and film mass while surfaces move: 1000 steps of each
   /// moving scene (meshes coarsened where the scene's is fine), every step
-  /// checked: relative air-volume drift <= 1e-10, film mass <= 1e-12.
+  /// checked. The air volume of each bubble against its volume at the
+  /// start, both computed here from the mesh (not against the code's
+  /// target, which a correction that followed the volume would match), on
+  /// the scenes with bubbles (the others have none to keep): relative drift
+  /// <= 1e-12. Film mass <= 1e-12, and where the film flows the coupled
+  /// scheme's mass put-back is no more than its CG solve's residual.
   void volume_and_mass()
   {
     struct Case
     {
       std::string scene;
       std::vector<std::string> o;
+      unsigned int bubbles;
+      bool         flow = false;
     };
     const std::vector<Case> cases = {
-      {"oscillating_bubble", {"Simulation/End time=0.01"}},
-      {"deforming_sphere", {"Mesh/Icosphere/Refinement level=4", "Simulation/End time=2", "Linear solver/Method=cg"}},
-      {"catenoid", {"Simulation/End time=2"}},
-      {"cube_frame", {"Simulation/End time=2"}},
-      {"double_bubble_relax", {"Simulation/End time=2"}}};
+      {"oscillating_bubble", {"Simulation/End time=0.01"}, 1},
+      {"deforming_sphere", {"Mesh/Icosphere/Refinement level=4", "Simulation/End time=2", "Linear solver/Method=cg"}, 1, true},
+      {"catenoid", {"Simulation/End time=2"}, 0},
+      {"cube_frame", {"Simulation/End time=2"}, 0},
+      {"double_bubble_relax", {"Simulation/End time=2"}, 2}};
     for (const auto &c : cases)
       {
         auto o = c.o;
         o.push_back("Images/Interval=0");
         Simulation sim(source_dir + "/prm/" + c.scene + ".prm", quiet(o));
-        const auto   V0 = region_volumes(sim.state().mesh);
-        double       volume = 0, mass = 0, m0 = 0;
+        const auto   V0 = enclosed_volumes(sim.state().mesh);
+        std::vector<unsigned int> bubbles;
+        for (unsigned int r = 1; r < V0.size(); ++r)
+          if (V0[r] > 0)
+            bubbles.push_back(r);
+        double       volume = 0, mass = 0, m0 = 0, fixup = 0;
         const auto   film_mass = [](const FilmState &s) {
           double m = 0;
           for (unsigned int i = 0; i < s.mesh.n_vertices(); ++i)
@@ -410,10 +449,11 @@ namespace
           if (steps >= 1000)
             return;
           ++steps;
-          const auto V = region_volumes(s.mesh);
-          for (unsigned int r = 1; r < V.size(); ++r)
-            volume = std::max(volume, std::abs(V[r] - s.air_volume_target[r]) / V0[r]);
-          mass = std::max(mass, std::abs(film_mass(s) - m0) / m0);
+          const auto V = enclosed_volumes(s.mesh);
+          for (const unsigned int r : bubbles)
+            volume = std::max(volume, std::abs(V[r] - V0[r]) / V0[r]);
+          mass  = std::max(mass, std::abs(film_mass(s) - m0) / m0);
+          fixup = std::max(fixup, s.report.mass_fixup);
         });
         try
           {
@@ -423,10 +463,15 @@ namespace
           {
             stop = std::string(" (stopped: ") + e.what() + ")";
           }
-        const bool bubbles = V0.size() > 1;
-        check(c.scene + ": " + std::to_string(steps) + " steps, air volume drift" + (bubbles ? "" : " (no bubble)"),
-              steps >= 1000 && volume <= 1e-10, volume, "<= 1e-10" + stop);
+        check(c.scene + ": " + std::to_string(steps) + " steps, bubbles", steps >= 1000 && bubbles.size() == c.bubbles,
+              bubbles.size(), std::to_string(c.bubbles) + stop);
+        if (c.bubbles > 0)
+          check(c.scene + ": air volume drift from the start (worst bubble)", volume <= 1e-12, volume, "<= 1e-12");
         check(c.scene + ": film mass drift", mass <= 1e-12, mass, "<= 1e-12");
+        // CG stops at Linear solver/Tolerance = 1e-10 of the step's change:
+        // its residual (4.5e-13 of the mass) is what is put back.
+        if (c.flow)
+          check(c.scene + ": largest mass put-back of the flow (CG) in a step", fixup < 1e-11, fixup, "< 1e-11");
       }
   }
 
@@ -513,21 +558,110 @@ namespace
     return fit;
   }
 
+  /// The standard double bubble, three spherical caps meeting at 120
+  /// degrees, for air volumes V1 >= V2: outer radii r1 >= r2, centres
+  /// sqrt(r1^2 + r2^2 - r1 r2) apart, and between them a cap of radius r3 =
+  /// r1 r2 / (r1 - r2) through the same ring, bulging into bubble 1. With
+  /// the ring's plane at t from centre 1 (radius a) and the volume of a cap
+  /// of height k of a sphere of radius R, pi k^2 (3R - k) / 3: V1 = cap of
+  /// sphere 1 below the plane (k = r1 + t) less the lens between the plane
+  /// and the middle cap, V2 = cap of sphere 2 above it (k = d + r2 - t)
+  /// plus the lens. V2/V1 grows with q = r2/r1 from 0 to 1: bisection on q,
+  /// then the scale from V1. Returns {r1, r2, r3}.
+  std::array<double, 3> standard_double_bubble(double V1, double V2)
+  {
+    const auto cap = [](double R, double k) { return M_PI * k * k * (3 * R - k) / 3; };
+    // Volumes for r1 = 1, r2 = q.
+    const auto volumes = [&](double q) {
+      const double d = std::sqrt(1 + q * q - q), t = (d * d + 1 - q * q) / (2 * d), a2 = 1 - t * t;
+      double       lens = 0;
+      if (q < 1)
+        {
+          const double r3 = q / (1 - q);
+          lens            = cap(r3, r3 - std::sqrt(r3 * r3 - a2));
+        }
+      return std::array<double, 2>{{cap(1, 1 + t) - lens, cap(q, d + q - t) + lens}};
+    };
+    double lo = 1e-3, hi = 1;
+    for (unsigned int k = 0; k < 200; ++k)
+      {
+        const double q = 0.5 * (lo + hi);
+        const auto   v = volumes(q);
+        (v[1] / v[0] < V2 / V1 ? lo : hi) = q;
+      }
+    const double q = 0.5 * (lo + hi), r1 = std::cbrt(V1 / volumes(q)[0]), r2 = q * r1;
+    return {{r1, r2, r1 * r2 / (r1 - r2)}};
+  }
+
+  /// Area and liquid (the integral of the P1 thickness) of the films
+  /// between a pair of regions.
+  std::array<double, 2> film_area_and_liquid(const FilmState &state, std::array<int, 2> regions)
+  {
+    const SurfaceMesh &mesh = state.mesh;
+    std::sort(regions.begin(), regions.end());
+    std::array<double, 2> sum{};
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      {
+        auto r = mesh.regions[t];
+        std::sort(r.begin(), r.end());
+        const auto &v = mesh.triangles[t];
+        if (r != regions)
+          continue;
+        const double area = 0.5 * dealii::cross_product_3d(mesh.vertices[v[1]] - mesh.vertices[v[0]],
+                                                           mesh.vertices[v[2]] - mesh.vertices[v[0]])
+                                    .norm();
+        sum[0] += area;
+        sum[1] += area * (state.thickness[v[0]] + state.thickness[v[1]] + state.thickness[v[2]]) / 3;
+      }
+    return sum;
+  }
+
   /// A double bubble relaxing from the radical-plane start (flat film
   /// between the bubbles) to the standard double bubble: three spherical
-  /// caps with 1/r3 = 1/r1 - 1/r2 meeting at 120 degrees. Angles from the
-  /// fitted spheres at their common ring (each film's tangent there,
-  /// normal to the ring, towards the film).
+  /// caps with 1/r3 = 1/r1 - 1/r2 meeting at 120 degrees. That relation and
+  /// the angles hold for any pair of volumes; the radii are what the
+  /// bubbles' air volumes (computed here from the initial mesh) fix: the
+  /// fitted radii against the exact standard double bubble of those
+  /// volumes (standard_double_bubble). Angles from the fitted spheres at
+  /// their common ring (each film's tangent there, normal to the ring,
+  /// towards the film). And the thickness: each vertex keeps its liquid
+  /// h A as the films stretch (the relaxation's remap moves it a little
+  /// and restores it per component), so from the uniform 500 nm each film
+  /// thins or thickens by its area change, which from the flat-middle start
+  /// is a few per cent.
   void double_bubble()
   {
-    std::vector<double> h, relation_error, angle_error;
+    std::vector<double> h, relation_error, angle_error, radius_error, thickness_low, thickness_high, liquid_error,
+      area_change;
     for (const double size : {0.003, 0.0015})
       {
         Simulation       sim(source_dir + "/prm/double_bubble_relax.prm",
                              quiet({"Mesh/Bubble cluster/Mesh size=" + number(size), "Images/Interval=0"}));
+        const auto       V     = enclosed_volumes(sim.state().mesh);
+        const auto       exact = standard_double_bubble(V[1], V[2]);
+        const std::array<std::array<int, 2>, 3> films = {{{{0, 1}}, {{0, 2}}, {{1, 2}}}};
+        std::array<std::array<double, 2>, 3> start{};
+        for (unsigned int f = 0; f < 3; ++f)
+          start[f] = film_area_and_liquid(sim.state(), films[f]);
         const RunSummary s     = sim.run();
         const auto      &mesh  = sim.state().mesh;
         const SphereFit  f1 = fit_film(mesh, {{0, 1}}), f2 = fit_film(mesh, {{0, 2}}), f3 = fit_film(mesh, {{1, 2}});
+        double           worst_radius = 0;
+        for (unsigned int f = 0; f < 3; ++f)
+          worst_radius = std::max(worst_radius, std::abs((f == 0 ? f1 : f == 1 ? f2 : f3).radius / exact[f] - 1));
+        radius_error.push_back(worst_radius);
+        // Each film's area change, and its liquid.
+        double stretch = 0, liquid = 0;
+        for (unsigned int f = 0; f < 3; ++f)
+          {
+            const auto now = film_area_and_liquid(sim.state(), films[f]);
+            stretch        = std::max(stretch, std::abs(now[0] / start[f][0] - 1));
+            liquid         = std::max(liquid, std::abs(now[1] / start[f][1] - 1));
+          }
+        liquid_error.push_back(liquid);
+        area_change.push_back(stretch);
+        thickness_low.push_back(s.final.min_thickness_nm);
+        thickness_high.push_back(s.final.max_thickness_nm);
         const double     curvature = 1 / f2.radius - 1 / f1.radius;
         relation_error.push_back(std::abs(1 / f3.radius - curvature) / curvature);
         // The ring where the outer spheres meet.
@@ -563,11 +697,17 @@ namespace
         std::cout << "  mesh size " << size << " (" << mesh.n_vertices() << " vertices): r1 = " << f1.radius
                   << ", r2 = " << f2.radius << ", r3 = " << f3.radius << " (flat at the start), 1/r2 - 1/r1 = " << curvature << ", 1/r3 = " << 1 / f3.radius << "; fit rms "
                   << std::max({f1.rms, f2.rms, f3.rms}) << " m; max normal speed " << s.final.max_normal_speed
-                  << " m/s; angles within " << worst << " deg of 120\n";
+                  << " m/s; angles within " << worst << " deg of 120\n"
+                  << "    air volumes " << V[1] << ", " << V[2] << " m^3: exact standard double bubble r1 = "
+                  << exact[0] << ", r2 = " << exact[1] << ", r3 = " << exact[2] << " (fits within " << worst_radius
+                  << "); thickness " << s.final.min_thickness_nm << " .. " << s.final.max_thickness_nm
+                  << " nm; films' areas changed by up to " << stretch << ", their liquid by " << liquid << "\n";
       }
     const auto p = convergence_table("Double bubble: |1/r3 - (1/r2 - 1/r1)| / (1/r2 - 1/r1) after relaxing",
                                      "motion_double_bubble.csv", "refinement", h, relation_error,
-                                     {{"max_angle_error_deg", angle_error}}, "relative_error");
+                                     {{"max_angle_error_deg", angle_error}, {"radius_error", radius_error},
+                                      {"min_thickness_nm", thickness_low}, {"max_thickness_nm", thickness_high}},
+                                     "relative_error");
     check("double bubble: 1/r3 = 1/r1 - 1/r2 within 0.5 % on the finer mesh", relation_error.back() < 5e-3,
           relation_error.back(), "< 5e-3 (1 at the flat start)");
     check("double bubble: films meet at 120 degrees within 0.1 degree", angle_error.back() < 0.1, angle_error.back(),
@@ -575,6 +715,150 @@ namespace
     check("double bubble: both errors fall with the mesh", relation_error[1] < relation_error[0] &&
                                                              angle_error[1] < angle_error[0],
           relation_error[1] / relation_error[0], "< 1");
+    // (The polyhedra hold the initial mesh's volumes, a little below the
+    // spheres': the radii converge at second order, 1.7e-3 -> 4.4e-4.)
+    check("double bubble: fitted radii against the exact standard double bubble of the air volumes, on the finer "
+          "mesh",
+          radius_error.back() < 1e-3, radius_error.back(), "< 1e-3 (relative, worst of r1, r2, r3)");
+    check("double bubble: the radius error falls with the mesh", radius_error[1] < radius_error[0],
+          radius_error[1] / radius_error[0], "< 1");
+    // Without flow each vertex keeps its liquid: only the ring's vertices,
+    // shared by three films, and the relaxation's remap move a little
+    // between the films.
+    check("double bubble: each film keeps its liquid (worst film, both meshes)",
+          std::max(liquid_error[0], liquid_error[1]) < 0.01, std::max(liquid_error[0], liquid_error[1]),
+          "< 1 % (the films' areas change by " + text(area_change.back()) + ")");
+    // The films stretch by at most 2.4 % from the flat-middle start, so the
+    // thickness should stay within a few per cent of 500 nm; next to the
+    // ring, which slides ~0.3 mm along the larger bubble's film (a fifth of
+    // a cell) while vertices move normally, it departs by up to 23 % / 39 %
+    // (mesh, not physics: it grows with refinement). Bounded so that no
+    // vertex's area halved or grew by half.
+    check("double bubble: thickness range, both meshes (from a uniform 500 nm)",
+          std::min(thickness_low[0], thickness_low[1]) > 250 && std::max(thickness_high[0], thickness_high[1]) < 750,
+          text(std::min(thickness_low[0], thickness_low[1])) + " .. " +
+            text(std::max(thickness_high[0], thickness_high[1])) + " nm (expected within 250 .. 750)");
+  }
+
+  /// A vertex on a Plateau border moves in the plane normal to the border
+  /// (its normal space has dimension 2: the films' tension may pull it
+  /// along the border, but the border is no film and moving it along
+  /// itself is a tangential, not a normal, motion); a film vertex along its
+  /// normal (1). On the double bubble's ring, five steps without tangential
+  /// relaxation: every border vertex's displacement has no component along
+  /// the border (the chord between its two border neighbours, found here
+  /// from the edges with three films), while the ring does move and its
+  /// vertices move in more than one direction of that plane.
+  void border_normal_space()
+  {
+    Simulation sim(source_dir + "/prm/double_bubble_relax.prm",
+                   quiet({"Normal motion/Tangential relaxation=0", "Simulation/End time=0.01", "Images/Interval=0"}));
+    const SurfaceMesh &mesh = sim.state().mesh;
+    std::map<std::pair<unsigned int, unsigned int>, unsigned int> films_on_edge;
+    for (const auto &t : mesh.triangles)
+      for (unsigned int k = 0; k < 3; ++k)
+        ++films_on_edge[std::minmax(t[k], t[(k + 1) % 3])];
+    std::vector<std::vector<unsigned int>> neighbours(mesh.n_vertices());
+    for (const auto &[edge, films] : films_on_edge)
+      if (films >= 3)
+        {
+          neighbours[edge.first].push_back(edge.second);
+          neighbours[edge.second].push_back(edge.first);
+        }
+    std::vector<unsigned int> border;
+    for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
+      if (neighbours[i].size() == 2)
+        border.push_back(i);
+    std::vector<dealii::Point<3>> before = mesh.vertices;
+    double along = 0, largest = 0, axial = 0, radial = 0;
+    sim.observe_steps([&](const FilmState &s) {
+      for (const unsigned int i : border)
+        {
+          Tangent t = before[neighbours[i][1]] - before[neighbours[i][0]];
+          t /= t.norm();
+          const Tangent d = s.mesh.vertices[i] - before[i];
+          along           = std::max(along, std::abs(d * t) / d.norm());
+          largest         = std::max(largest, d.norm());
+          // The ring's axis is x: its vertices move both along it and radially.
+          axial  = std::max(axial, std::abs(d[0]));
+          radial = std::max(radial, std::hypot(d[1], d[2]));
+        }
+      before = s.mesh.vertices;
+    });
+    sim.run();
+    check("double bubble ring (" + std::to_string(border.size()) +
+            " border vertices, 5 steps): displacement along the border, relative",
+          border.size() > 20 && largest > 0 && along < 1e-10, along, "< 1e-10");
+    check("the ring moves in its normal plane (largest step, axial and radial parts)",
+          largest > 1e-7 && axial > 0.1 * largest && radial > 0.1 * largest,
+          text(largest) + " m (" + text(axial) + " axial, " + text(radial) + " radial)");
+  }
+
+  /// The volume correction is a pressure impulse: a step that must change
+  /// a bubble's air volume moves vertex i by (lambda / m_i) P_i grad_i V,
+  /// m_i = rho h_i A_i its film mass, so a thin film gives way more than a
+  /// thick one (as it would to the air pressure). A bubble at rest with no
+  /// tension, 500 nm above its equator and 2000 nm below, told to grow by
+  /// 1e-5 of its volume in one step: the only motion is the correction.
+  /// Here, from the mesh alone, grad_i V = (1/3) sum of |T| n_T over the
+  /// triangles at i and A_i = sum |T| / 3: the displacement is along
+  /// grad_i V with one lambda = m_i (d_i . g_i) / |g_i|^2 for all vertices,
+  /// the thin half moving 4 x as far as the thick one.
+  void volume_correction_weights()
+  {
+    const std::string              scene = source_dir + "/prm/oscillating_bubble.prm";
+    const std::vector<std::string> base  = {"Physics/Surface tension=0", "Mesh/Displacement=0; 0; 0",
+                                           "Mesh/Icosphere/Refinement level=3",
+                                           "Initial conditions/Thickness=z > 0 ? 500 : 2000", "Images/Interval=0"};
+    double V0 = 0;
+    {
+      Simulation probe(scene, quiet(base));
+      V0 = enclosed_volumes(probe.state().mesh)[1];
+    }
+    auto o = base;
+    // The target grows linearly over 10 steps: 1e-5 of the volume in the first.
+    o.insert(o.end(), {"Normal motion/Bubble volumes=1: " + number(V0 * (1 + 1e-4)),
+                       "Normal motion/Volume change time=1e-4", "Simulation/End time=1e-5"});
+    Simulation sim(scene, quiet(o));
+    const FilmState &s0   = sim.state();
+    const auto       x0   = s0.mesh.vertices;
+    const Vector     h0   = s0.thickness;
+    const double     rho  = s0.material.density;
+    std::vector<Tangent> g(x0.size());
+    std::vector<double>  area(x0.size(), 0.);
+    for (const auto &t : s0.mesh.triangles)
+      {
+        const Tangent twice = dealii::cross_product_3d(x0[t[1]] - x0[t[0]], x0[t[2]] - x0[t[0]]);
+        for (const unsigned int i : t)
+          {
+            g[i] += twice / 6;
+            area[i] += twice.norm() / 6;
+          }
+      }
+    sim.run();
+    const double V1 = enclosed_volumes(sim.state().mesh)[1];
+    double       lo = 1e300, hi = -1e300, off = 0;
+    std::array<double, 2> give{}, count{}; // thin, thick half
+    for (unsigned int i = 0; i < x0.size(); ++i)
+      {
+        const Tangent d      = sim.state().mesh.vertices[i] - x0[i];
+        const double  lambda = rho * h0[i] * area[i] * (d * g[i]) / g[i].norm_square();
+        lo                   = std::min(lo, lambda);
+        hi                   = std::max(hi, lambda);
+        off                  = std::max(off, (d - (d * g[i]) / g[i].norm_square() * g[i]).norm() / d.norm());
+        // Per unit of grad_i V / A_i (which varies a little over the mesh).
+        const unsigned int half = h0[i] < 1e-6 ? 0 : 1;
+        give[half] += d.norm() * area[i] / g[i].norm();
+        ++count[half];
+      }
+    const double ratio = (give[0] / count[0]) / (give[1] / count[1]);
+    std::cout << "  air volume grew by " << V1 / V0 - 1 << "; lambda " << lo << " .. " << hi << "\n";
+    check("the bubble grew by its target (1e-5)", std::abs((V1 / V0 - 1) / 1e-5 - 1) < 1e-8, V1 / V0 - 1, "1e-5");
+    check("displacement along grad V (relative part across it)", off < 1e-6, off, "< 1e-6");
+    check("one lambda for all vertices: displacement = (lambda / m_i) grad_i V (spread, relative)",
+          (hi - lo) / hi < 1e-6, (hi - lo) / hi, "< 1e-6");
+    check("the thin half gives way 4 x as far as the thick one (mean, per unit of grad_i V / A_i)",
+          std::abs(ratio - 4) < 1e-6, ratio, "4");
   }
 
   /// A film of @p mesh at rest: thickness @p h(x) [m], no velocity.
@@ -934,7 +1218,9 @@ int main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
   return run_cases(argc, argv, {{"catenoid", catenoid}, {"oscillation", oscillation},
                                 {"stability_limit", stability_limit}, {"volume_and_mass", volume_and_mass},
-                                {"stability_map", stability_map}, {"double_bubble", double_bubble}, {"weight", weight},
+                                {"stability_map", stability_map}, {"double_bubble", double_bubble},
+                                {"border_normal_space", border_normal_space},
+                                {"volume_correction_weights", volume_correction_weights}, {"weight", weight},
                                 {"relaxation_slide", relaxation_slide}, {"collapse_diagnosis", collapse_diagnosis},
                                 {"mass_round_off", mass_round_off}, {"auto_solver", auto_solver}});
 }
