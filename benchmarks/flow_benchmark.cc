@@ -8,7 +8,7 @@
 //     rotation, for the speed-accuracy chart;
 //  4. error against wall time in dt (backward Euler, trapezoidal, TR-BDF2,
 //     upwind flux) on fixed meshes: where the second-order form pays.
-// Release build. Writes CSV into --csv-dir (default doc/data).
+// Release build. Writes CSV into --csv-dir only (tools/run bench: doc/data).
 //
 //   lamella-flow-benchmark [--source-dir DIR] [--csv-dir DIR] [--max-vertices N] [--skip PART]
 
@@ -16,6 +16,8 @@
 
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
+
+#include "benchmark_options.h"
 
 #include <filesystem>
 #include <fstream>
@@ -59,7 +61,7 @@ namespace
         std::cout << "giantBubble: " << mesh << " not found, skipped\n";
         return;
       }
-    std::ofstream csv(csv_dir + "/flow_giant_bubble.csv");
+    std::ofstream csv = benchmarks::csv_file(csv_dir, "flow_giant_bubble.csv");
     csv << "scheme,advection,solver,ms_per_step,advection_ms,forces_ms,scheme_ms\n";
     std::cout << "giantBubble.obj (20,939 vertices), 100 steps, ms per step:\n";
     for (const std::string scheme : {"coupled", "split"})
@@ -85,7 +87,7 @@ namespace
 
   void icospheres(const std::string &src, const std::string &csv_dir, unsigned int max_vertices)
   {
-    std::ofstream csv(csv_dir + "/flow_icospheres.csv");
+    std::ofstream csv = benchmarks::csv_file(csv_dir, "flow_icospheres.csv");
     csv << "vertices,solver,ms_per_step,advection_ms,scheme_ms\n";
     std::cout << "icospheres, coupled scheme + semi-Lagrangian, ms per step:\n";
     for (const unsigned int f : {8u, 16u, 32u, 64u, 128u, 256u, 320u})
@@ -112,7 +114,7 @@ namespace
 
   void tradeoffs(const std::string &src, const std::string &csv_dir)
   {
-    std::ofstream csv(csv_dir + "/flow_tradeoffs.csv");
+    std::ofstream csv = benchmarks::csv_file(csv_dir, "flow_tradeoffs.csv");
     csv << "case,scheme,advection,solver,resolution,dt,error_nm,wall_s\n";
     // Draining transient (first mode about the equilibrium), t = 0.1 s.
     const std::string newton = src + "/prm/newton_pattern.prm";
@@ -191,7 +193,7 @@ namespace
   /// form gets there, and at what wall time, is the chart.
   void time_tradeoffs(const std::string &src, const std::string &csv_dir)
   {
-    std::ofstream csv(csv_dir + "/flow_time_tradeoffs.csv");
+    std::ofstream csv = benchmarks::csv_file(csv_dir, "flow_time_tradeoffs.csv");
     csv << "form,resolution,steps,dt,error_nm,wall_s,ms_per_step\n";
     const std::string newton = src + "/prm/newton_pattern.prm";
     const std::string c2 = "(c^2)", a = "(-g/(2*" + c2 + "))", k = "(pi/L)", B = "((-g/" + c2 + "-" + a + ")/" + k + ")";
@@ -229,31 +231,21 @@ namespace
 
 int main(int argc, char **argv)
 {
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
-  std::string           src = ".", csv_dir = "doc/data";
+  std::string           src = ".", csv_dir;
   unsigned int          max_vertices = 1100000;
   std::set<std::string> skip;
-  for (int k = 1; k + 1 < argc; k += 2)
-    {
-      const std::string arg = argv[k];
-      if (arg == "--source-dir")
-        src = argv[k + 1];
-      else if (arg == "--csv-dir")
-        csv_dir = argv[k + 1];
-      else if (arg == "--max-vertices")
-        max_vertices = std::stoul(argv[k + 1]);
-      else if (arg == "--skip")
-        skip.insert(argv[k + 1]);
-      else
-        {
-          std::cerr << "usage: lamella-flow-benchmark [--source-dir DIR] [--csv-dir DIR] "
-                       "[--max-vertices N] [--skip giant|icospheres|tradeoffs|time]\n";
-          return 1;
-        }
-    }
+  benchmarks::CommandLine cli("lamella-flow-benchmark",
+                              "Cost and accuracy of film flow: ms per step on giantBubble.obj and on "
+                              "icospheres, error against wall time (doc/benchmark.md).");
+  cli.source_dir(src);
+  cli.csv_dir(csv_dir, "flow_giant_bubble.csv, flow_icospheres.csv, flow_tradeoffs.csv, "
+                       "flow_time_tradeoffs.csv");
+  cli.count("--max-vertices", "largest icosphere", max_vertices, 1);
+  cli.choices("--skip", "leave out a part", {"giant", "icospheres", "tradeoffs", "time"}, skip);
+  cli.parse(argc, argv);
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
   try
     {
-      std::filesystem::create_directories(csv_dir);
       if (!skip.count("giant"))
         giant_bubble(src, csv_dir);
       if (!skip.count("icospheres"))

@@ -7,7 +7,8 @@
 //  3. the manifold giantBubble.obj for the record that a manifold scene
 //     builds no junction data (compare with lamella-flow-benchmark's figure
 //     from before foams existed, doc/benchmark.md).
-// Release build. Writes doc/data/foam_benchmark.csv.
+// Release build. Writes foam_benchmark.csv into --csv-dir only (doc/data
+// for the figures in doc/benchmark.md).
 //
 //   lamella-foam-benchmark [--source-dir DIR] [--csv-dir DIR] [--steps N]
 
@@ -51,17 +52,19 @@ namespace
 
 int main(int argc, char **argv)
 {
+  std::string  src = ".", csv_dir;
+  unsigned int steps = 200;
+  benchmarks::CommandLine cli("lamella-foam-benchmark",
+                              "Cost of film flow on foams: ms per step on 10bubbles.obj, a gmsh bubble "
+                              "cluster and giantBubble.obj (doc/benchmark.md).");
+  cli.source_dir(src);
+  cli.csv_dir(csv_dir, "foam_benchmark.csv");
+  cli.count("--steps", "steps of 1 ms per case", steps, 1);
+  cli.parse(argc, argv);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
-  benchmarks::Options options;
-  options.steps = 200;
-  if (!benchmarks::parse_options(argc, argv, "lamella-foam-benchmark", options))
-    return 1;
-  const std::string  src = options.source_dir, csv_dir = options.csv_dir;
-  const unsigned int steps = options.steps;
   try
     {
-      std::filesystem::create_directories(csv_dir);
-      std::ofstream csv(csv_dir + "/foam_benchmark.csv");
+      std::ofstream csv = benchmarks::csv_file(csv_dir, "foam_benchmark.csv");
       csv << "mesh,vertices,triangles,solver,threads,ms_per_step,advection_ms,scheme_ms\n";
       const auto case_row = [&](const std::string &name, const std::string &scene,
                                 const std::vector<std::string> &overrides, const std::string &solver) {

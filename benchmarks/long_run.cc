@@ -3,7 +3,8 @@
 // and wave energy, the thickness range, the process's memory (resident and
 // peak, /proc/self/status) and the wall time per step. Memory must not grow
 // with the number of steps; the program says whether it did. Not a test:
-// it takes about an hour on 2 cores (tools/run long-run runs it niced).
+// it takes about an hour on 2 cores (tools/run long-run runs it niced, with
+// --csv doc/data/long_run.csv; without --csv the samples are printed only).
 //
 //   lamella-long-run [--source-dir DIR] [--csv FILE] [--steps N] [--sample K]
 
@@ -11,6 +12,8 @@
 
 #include <lamella/app/simulation.h>
 #include <lamella/io/diagnostics.h>
+
+#include "benchmark_options.h"
 
 #include <chrono>
 #include <fstream>
@@ -51,26 +54,17 @@ namespace
 
 int main(int argc, char **argv)
 {
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
-  std::string  source = ".", csv_file = "doc/data/long_run.csv";
+  std::string  source = ".", csv_file;
   unsigned int steps = 100000, sample = 1000;
-  for (int k = 1; k + 1 < argc; k += 2)
-    {
-      const std::string arg = argv[k], value = argv[k + 1];
-      if (arg == "--source-dir")
-        source = value;
-      else if (arg == "--csv")
-        csv_file = value;
-      else if (arg == "--steps")
-        steps = std::stoul(value);
-      else if (arg == "--sample")
-        sample = std::stoul(value);
-      else
-        {
-          std::cerr << "usage: lamella-long-run [--source-dir DIR] [--csv FILE] [--steps N] [--sample K]\n";
-          return 1;
-        }
-    }
+  benchmarks::CommandLine cli("lamella-long-run",
+                              "prm/sphere_swirl.prm for many steps: mass drift, energies, thickness "
+                              "range, memory and ms per step every --sample steps (doc/reliability.md).");
+  cli.source_dir(source);
+  cli.csv(csv_file, "the samples (tools/run long-run: doc/data/long_run.csv)");
+  cli.count("--steps", "steps of 0.01 s", steps, 1);
+  cli.count("--sample", "steps between samples", sample, 1);
+  cli.parse(argc, argv);
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
 
   const double dt = 0.01; // the scene's step
   std::ostringstream end;
@@ -81,7 +75,9 @@ int main(int argc, char **argv)
                   "Output/Diagnostics interval=0", "Output/Progress=false"});
   const Diagnostics diagnostics(sim.state());
 
-  std::ofstream csv(csv_file);
+  std::ofstream csv;
+  if (!csv_file.empty())
+    csv.open(csv_file);
   csv << "step,time,relative_mass_drift,min_thickness_nm,max_thickness_nm,kinetic_energy_J,"
          "wave_energy,max_speed,rss_mb,peak_rss_mb,ms_per_step\n";
   using Clock = std::chrono::steady_clock;
@@ -124,6 +120,6 @@ int main(int argc, char **argv)
             << "  resident memory after " << sample << " steps " << first_rss << " MB, at the end "
             << last_rss << " MB (growth " << last_rss - first_rss << " MB), peak "
             << status_mb("VmHWM") << " MB\n"
-            << "  CSV: " << csv_file << "\n";
+            << "  CSV: " << (csv_file.empty() ? "none (no --csv)" : csv_file) << "\n";
   return 0;
 }

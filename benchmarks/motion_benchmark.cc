@@ -5,7 +5,8 @@
 // and the explicit one at a step below its limit; one core and two.
 // (The authors' full model, flow + motion + remeshing, takes 2.1-2.3 s
 // per step on this machine type, their flow alone 150-240 ms.)
-// Release build. Writes doc/data/motion_benchmark.csv.
+// Release build. Writes motion_benchmark.csv into --csv-dir only (doc/data
+// for the table in doc/benchmark.md).
 //
 //   lamella-motion-benchmark [--source-dir DIR] [--csv-dir DIR] [--steps N]
 
@@ -26,13 +27,16 @@ using namespace lamella;
 
 int main(int argc, char **argv)
 {
+  std::string  src = ".", csv_dir;
+  unsigned int steps = 50;
+  benchmarks::CommandLine cli("lamella-motion-benchmark",
+                              "Cost of moving films: film flow + normal motion on giantBubble.obj, "
+                              "ms per step by part (doc/benchmark.md).");
+  cli.source_dir(src);
+  cli.csv_dir(csv_dir, "motion_benchmark.csv");
+  cli.count("--steps", "steps per case", steps, 1);
+  cli.parse(argc, argv);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
-  benchmarks::Options options;
-  options.steps = 50;
-  if (!benchmarks::parse_options(argc, argv, "lamella-motion-benchmark", options))
-    return 1;
-  const std::string  src = options.source_dir, csv_dir = options.csv_dir;
-  const unsigned int steps = options.steps;
   const std::string giant = src + "/../shared/meshes/giantBubble.obj";
   if (!std::filesystem::exists(giant))
     {
@@ -41,8 +45,7 @@ int main(int argc, char **argv)
     }
   try
     {
-      std::filesystem::create_directories(csv_dir);
-      std::ofstream csv(csv_dir + "/motion_benchmark.csv");
+      std::ofstream csv = benchmarks::csv_file(csv_dir, "motion_benchmark.csv");
       csv << "integrator,motion_solver,threads,ms_per_step,flow_ms,motion_ms,geometry_refresh_ms,"
              "velocity_step_ms,air_volume_ms,move_surface_ms\n";
       std::cout << "giantBubble.obj, film flow (coupled, semi-Lagrangian, cg) + normal motion, " << steps

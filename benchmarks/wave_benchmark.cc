@@ -2,7 +2,8 @@
 // ~1k to ~1M vertices: mesh generation, FE setup, assembly of M and K (both
 // cores), one explicit wave step, and one Crank-Nicolson step with the
 // direct and the AMG solver (with their one-off factor/setup costs).
-// Release build; prints a table and writes CSV.
+// Release build; prints a table, and writes it as CSV with --csv (tools/run
+// bench: doc/data/wave_benchmark.csv).
 //
 //   lamella-benchmark [--max-vertices N] [--csv FILE]
 
@@ -13,6 +14,8 @@
 #include <lamella/fem/surface_fem.h>
 #include <lamella/mesh/generators.h>
 #include <lamella/physics/thickness_waves.h>
+
+#include "benchmark_options.h"
 
 #include <chrono>
 #include <cmath>
@@ -48,25 +51,20 @@ namespace
 
 int main(int argc, char **argv)
 {
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
   unsigned int max_vertices = 1100000;
-  std::string  csv_name     = "wave_benchmark.csv";
-  for (int k = 1; k + 1 < argc; k += 2)
-    {
-      const std::string arg = argv[k];
-      if (arg == "--max-vertices")
-        max_vertices = std::stoul(argv[k + 1]);
-      else if (arg == "--csv")
-        csv_name = argv[k + 1];
-      else
-        {
-          std::cerr << "usage: lamella-benchmark [--max-vertices N] [--csv FILE]\n";
-          return 1;
-        }
-    }
+  std::string  csv_name;
+  benchmarks::CommandLine cli("lamella-benchmark",
+                              "Cost of the foundation against mesh size on icospheres: mesh, FE setup, "
+                              "assembly, explicit and Crank-Nicolson wave steps (doc/benchmark.md).");
+  cli.count("--max-vertices", "largest icosphere", max_vertices, 1);
+  cli.csv(csv_name, "the table (tools/run bench: doc/data/wave_benchmark.csv)");
+  cli.parse(argc, argv);
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
 
   const double c2 = 1e-3, radius = 0.05;
-  std::ofstream csv(csv_name);
+  std::ofstream csv;
+  if (!csv_name.empty())
+    csv.open(csv_name);
   csv << "vertices,triangles,mesh_ms,fe_setup_ms,assembly_ms,explicit_step_ms,"
          "cn_direct_factor_ms,cn_direct_step_ms,cn_amg_setup_ms,cn_amg_step_ms\n";
   std::cout << "threads: " << dealii::MultithreadInfo::n_threads() << "\n"
@@ -120,6 +118,7 @@ int main(int argc, char **argv)
           << "," << assembly_ms << "," << explicit_ms << "," << factor_ms << "," << cn_direct_ms
           << "," << amg_setup_ms << "," << cn_amg_ms << "\n";
     }
-  std::cout << "wrote " << csv_name << "\n";
+  if (!csv_name.empty())
+    std::cout << "wrote " << csv_name << "\n";
   return 0;
 }

@@ -16,8 +16,29 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
 
 int main(int argc, char **argv)
 {
+  namespace fs            = std::filesystem;
+  const std::string program = fs::path(argv[0]).filename().string();
+  for (int k = 1; k < argc; ++k)
+    if (std::string(argv[k]) == "--help" || std::string(argv[k]) == "-h")
+      {
+        std::cout << "usage: " << program << " FILE|FOLDER ...\n"
+                  << "Runs the fuzz harness once on each file given, or on every file of each "
+                     "folder given; a path that does not exist is noted and skipped (a harness "
+                     "may have no regressions yet). Exits 1 if no input was found.\n";
+        return 0;
+      }
+  for (int k = 1; k < argc; ++k)
+    if (argv[k][0] == '-')
+      {
+        std::cerr << program << ": error: unknown option '" << argv[k] << "' (see --help)\n";
+        return 1;
+      }
+  if (argc < 2)
+    {
+      std::cerr << program << ": error: no FILE or FOLDER to replay (see --help)\n";
+      return 1;
+    }
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  namespace fs = std::filesystem;
   std::vector<fs::path> inputs;
   for (int k = 1; k < argc; ++k)
     if (!fs::exists(argv[k]))

@@ -52,9 +52,11 @@ add_test(NAME interference_colour COMMAND test_interference_colour)
 # Reliability (doc/reliability.md): bit-identical restart, refused damaged
 # checkpoints, interruption by signals, SIGKILL at random instants.
 lamella_test_program(test_restart flow_coupled flow_split flow_bfecc_sphere waves_crank_nicolson
-  waves_symplectic transport motion_bubble motion_catenoid mesh_from_checkpoint damaged)
+  waves_symplectic transport motion_bubble motion_catenoid mesh_from_checkpoint damaged old_checkpoint)
 add_test(NAME interruption COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interruption_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 add_test(NAME kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
+# A checkpoint resumes only its own run: copied ones refused, moved folders continue.
+add_test(NAME resume_identity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_identity_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 add_test(NAME readme_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 # A misspelt case name must fail, not pass with nothing run.
@@ -76,12 +78,24 @@ lamella_test_program(test_foam junction_constant junction_split junction_blob fo
 lamella_test_program(test_output thickness_rate hdf5_velocity)
 lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble weight)
 
+# Every program (the application, the benchmarks, the test runners, the fuzz
+# replays) prints usage for --help and refuses an unknown or incomplete
+# argument with one line, without running anything or writing doc/data.
+# (test_fem.debug is test_fem's source again, and 4 s per start under ASan.)
+set(LAMELLA_PROGRAMS lamella lamella-benchmark lamella-flow-benchmark lamella-foam-benchmark
+  lamella-motion-benchmark lamella-long-run test_fem test_waves test_flow test_advection test_foam
+  test_output test_motion test_restart test_interference_colour test_render
+  fuzz_replay_obj fuzz_replay_gmsh fuzz_replay_parameters fuzz_replay_face_labels)
+list(TRANSFORM LAMELLA_PROGRAMS REPLACE "(.+)" "$<TARGET_FILE:\\1>")
+add_test(NAME program_arguments
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/program_arguments_test.sh ${CMAKE_SOURCE_DIR} ${LAMELLA_PROGRAMS})
+
 # A fresh build directory has no timing history: CTest is told which tests
 # are long (seconds, measured with ctest -j2) so that it starts them first
 # and no long test is left running alone at the end.
-foreach(entry test_motion.catenoid:78 test_motion.oscillation:77 cli:74 kill_resume:47 study:38
+foreach(entry test_motion.catenoid:78 test_motion.oscillation:77 cli:74 kill_resume:47 program_arguments:34 study:38
               test_motion.double_bubble:35 test_motion.volume_and_mass:34 test_foam.continuity:31
-              test_flow.rest_state:19 interruption:18 test_motion.stability_map:17 full_disk:16
+              resume_identity:20 test_flow.rest_state:19 interruption:18 test_motion.stability_map:17 full_disk:16
               test_flow.stability:16 test_foam.three_films_equilibrium:15 test_foam.foam_mass:15)
   string(REPLACE ":" ";" pair ${entry})
   list(GET pair 0 test)
@@ -89,4 +103,5 @@ foreach(entry test_motion.catenoid:78 test_motion.oscillation:77 cli:74 kill_res
   set_tests_properties(${test} PROPERTIES COST ${seconds})
 endforeach()
 
-lamella_sanitizer_environment(${debug_cases})
+# (The debug twin and the replays built on it run under the sanitizers.)
+lamella_sanitizer_environment(${debug_cases} program_arguments)

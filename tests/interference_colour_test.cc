@@ -1,7 +1,7 @@
 // Checks of the thin-film interference colour module against optics that
 // can be worked out by hand and against the known Newton colour sequence.
 // Prints "PASS name: value" or "FAIL name: value" per check; exits non-zero
-// if any check fails.
+// if any check fails (run_cases: --help lists the groups of checks).
 
 #include "test_support.h"
 
@@ -257,15 +257,14 @@ namespace
   }
 } // namespace
 
-int main()
+int main(int argc, char **argv)
 {
-  check_tables();
-  check_black_film();
-  check_reflectance();
-  check_newton_sequence();
-  check_thick_films();
-  check_angle();
-  check_table();
-  std::printf("%d check(s) failed\n", failures());
-  return failures() == 0 ? 0 : 1;
+  return lamella::testing::run_cases(argc, argv,
+                                     {{"tables", check_tables},
+                                      {"black_film", check_black_film},
+                                      {"reflectance", check_reflectance},
+                                      {"newton_sequence", check_newton_sequence},
+                                      {"thick_films", check_thick_films},
+                                      {"angle", check_angle},
+                                      {"table", check_table}});
 }

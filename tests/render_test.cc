@@ -25,6 +25,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 
 using namespace lamella;
@@ -525,28 +526,30 @@ namespace
   }
 } // namespace
 
-int main()
+int main(int argc, char **argv)
 {
-  try
-    {
-      const auto start = std::chrono::steady_clock::now();
-      film_reflectance(100 * nm, 1.0);
-      std::printf("TIME reflectance table (built once per process): %.0f ms\n",
-                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                            start).count());
-      FilmRenderer renderer;
-      flat_film_face_on(renderer);
-      flat_film_tilted(renderer);
-      sphere(renderer);
-      png_file(renderer);
-      parameters();
-      scene_cache();
-      timing();
-    }
-  catch (const std::exception &e)
-    {
-      check("no exception", false, e.what());
-    }
-  std::printf("%s: %d failed\n", failures() ? "FAILED" : "ALL PASSED", failures());
-  return failures() ? 1 : 0;
+  // One renderer for the cases that draw, made when the first needs it
+  // (its reflectance table is built once per process: timed here).
+  std::unique_ptr<FilmRenderer> shared;
+  const auto renderer = [&]() -> FilmRenderer & {
+    if (!shared)
+      {
+        const auto start = std::chrono::steady_clock::now();
+        film_reflectance(100 * nm, 1.0);
+        std::printf("TIME reflectance table (built once per process): %.0f ms\n",
+                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                              start).count());
+        shared = std::make_unique<FilmRenderer>();
+      }
+    return *shared;
+  };
+  return lamella::testing::run_cases(
+    argc, argv,
+    {{"flat_film_face_on", [&] { flat_film_face_on(renderer()); }},
+     {"flat_film_tilted", [&] { flat_film_tilted(renderer()); }},
+     {"sphere", [&] { sphere(renderer()); }},
+     {"png_file", [&] { png_file(renderer()); }},
+     {"parameters", parameters},
+     {"scene_cache", scene_cache},
+     {"timing", timing}});
 }

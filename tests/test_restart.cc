@@ -11,6 +11,7 @@
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
 #include <lamella/io/checkpoint.h>
+#include <lamella/io/digest.h>
 
 #include "test_support.h"
 
@@ -128,9 +129,15 @@ namespace
     auto first_half = settings;
     first_half.insert(first_half.end(), {"Simulation/End time=" + number(n / 2 * dt),
                                          "Output/Checkpoint interval=" + std::to_string(n / 2)});
-    Simulation(scene, outputs(first_half, parts)).run();
+    Simulation first(scene, outputs(first_half, parts));
+    first.run();
     const auto       resumed = Simulation::resume(parts, {"Simulation/End time=" + number(n * dt)});
     const RunSummary rest    = resumed->run();
+    check(label + ": the resumed run keeps the run's identity",
+          resumed->identity().run_id == first.identity().run_id &&
+            resumed->identity().scene_digest == first.identity().scene_digest &&
+            uninterrupted.identity().run_id != first.identity().run_id,
+          first.identity().run_id + " -> " + resumed->identity().run_id);
 
     const std::string diff = differences(uninterrupted.state(), resumed->state());
     check(label + ": " + std::to_string(n) + " steps vs " + std::to_string(n / 2) + " + resume + " +
@@ -337,6 +344,49 @@ namespace
     sim->run();
     check("the restored checkpoint resumes", sim->state().step == 12, sim->state().step, "12");
   }
+  /// A checkpoint from before run identities (no RUNI section, as the
+  /// format's version 1 first had it) still resumes, saying that only its
+  /// field files were looked for; its next checkpoint names the run.
+  void old_checkpoint()
+  {
+    const std::string out = obj_run(scratch("old")), file = checkpoint_path(out);
+    const std::string bytes = contents(file);
+    // Magic (8), byte order (4), version (4), payload length (8), payload,
+    // FNV-1a (8); each section: tag (4), length (8), bytes.
+    const std::size_t head = 24;
+    std::uint64_t     length;
+    std::memcpy(&length, bytes.data() + 16, 8);
+    const std::string payload = bytes.substr(head, length);
+    std::string       kept;
+    for (std::size_t at = 0; at + 12 <= payload.size();)
+      {
+        std::uint64_t size;
+        std::memcpy(&size, payload.data() + at + 4, 8);
+        if (payload.compare(at, 4, "RUNI") != 0)
+          kept += payload.substr(at, 12 + size);
+        at += 12 + size;
+      }
+    check("the checkpoint has a RUNI section to take out", kept.size() < payload.size(),
+          std::to_string(payload.size() - kept.size()) + " bytes");
+    const std::uint64_t kept_length = kept.size(), checksum = fnv1a(kept.data(), kept.size());
+    std::ofstream(file, std::ios::binary | std::ios::trunc)
+      << bytes.substr(0, 16) << std::string(reinterpret_cast<const char *>(&kept_length), 8) << kept
+      << std::string(reinterpret_cast<const char *>(&checksum), 8);
+    check("read back without it: no run id", read_checkpoint(file).record.identity.run_id.empty(),
+          read_checkpoint(file).record.identity.run_id);
+
+    const auto  sim   = Simulation::resume(out, {"Simulation/End time=0.15"});
+    std::string notes;
+    for (const auto &note : sim->notes())
+      notes += note;
+    check("an old checkpoint resumes, saying its folder was not checked",
+          notes.find("from before checkpoints named their run") != std::string::npos, notes);
+    sim->run();
+    check("and completes", sim->state().step == 15, sim->state().step, "15");
+    const std::string id = read_checkpoint(file).record.identity.run_id;
+    check("its next checkpoint names the run", !id.empty() && id == sim->identity().run_id,
+          id + " vs " + sim->identity().run_id);
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -352,5 +402,6 @@ int main(int argc, char **argv)
                     {"motion_bubble", motion_bubble},
                     {"motion_catenoid", motion_catenoid},
                     {"mesh_from_checkpoint", mesh_from_checkpoint},
-                    {"damaged", damaged}});
+                    {"damaged", damaged},
+                    {"old_checkpoint", old_checkpoint}});
 }

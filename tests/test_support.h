@@ -133,12 +133,26 @@ namespace lamella::testing
   }
 
   /// Runs the cases named on the command line (all when none is named). A
-  /// case that throws fails with the exception's message. A name that is no
-  /// case is a failure, so a misspelt CTest entry cannot pass by running
-  /// nothing.
+  /// case that throws fails with the exception's message. --help lists the
+  /// cases; anything that is no case (a misspelt CTest entry, an option)
+  /// is refused with one line before any case runs, so it cannot pass by
+  /// running nothing or run what was not asked for.
   inline int run_cases(int argc, char **argv,
                        const std::vector<std::pair<std::string, std::function<void()>>> &cases)
   {
+    const std::string program = std::filesystem::path(argv[0]).filename().string();
+    std::string       names;
+    for (const auto &entry : cases)
+      names += " " + entry.first;
+    for (int k = 1; k < argc; ++k)
+      if (std::string(argv[k]) == "--help" || std::string(argv[k]) == "-h")
+        {
+          std::cout << "usage: " << program << " [CASE ...]\n"
+                    << "Runs the named cases, all when none is named; prints PASS or FAIL per "
+                       "check and exits 1 if any fails.\ncases:"
+                    << names << "\n";
+          return 0;
+        }
     for (int k = 1; k < argc; ++k)
       {
         bool known = false;
@@ -146,11 +160,11 @@ namespace lamella::testing
           known = known || entry.first == argv[k];
         if (!known)
           {
-            std::cout << "FAIL unknown case '" << argv[k] << "' (known:";
-            for (const auto &entry : cases)
-              std::cout << " " << entry.first;
-            std::cout << ")\n";
-            ++failures();
+            const std::string arg = argv[k];
+            std::cerr << program << ": error: "
+                      << (arg.rfind("-", 0) == 0 ? "unknown option '" : "unknown case '") << arg
+                      << "' (cases:" << names << "; see --help)" << std::endl;
+            return 1;
           }
       }
     for (const auto &[name, body] : cases)

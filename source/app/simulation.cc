@@ -2,6 +2,7 @@
 
 #include <lamella/app/input_checks.h>
 #include <lamella/app/interruption.h>
+#include <lamella/app/run_folder.h>
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
 #include <lamella/io/atomic_file.h>
@@ -196,16 +197,28 @@ namespace lamella
                          "may change only Simulation/End time, Output/* (not its "
                          "Directory) and Images/*");
     Checkpoint checkpoint = read_checkpoint(file);
+    // Before anything is written: the files in the folder must be this run's.
+    auto notes = check_run_folder(file, directory, checkpoint);
     std::vector<std::string> all = checkpoint.scene.overrides;
     all.insert(all.end(), overrides.begin(), overrides.end());
     all.push_back("Output/Directory=" + directory);
     std::unique_ptr<Simulation> simulation(new Simulation(std::move(checkpoint), all));
     simulation->resumed_from = file;
+    simulation->resume_notes = std::move(notes);
     return simulation;
   }
 
   void Simulation::set_up(Checkpoint *checkpoint)
   {
+    // A run keeps its identity across resumes; one resumed from a
+    // checkpoint older than identities gets a new one from its scene.
+    if (checkpoint && !checkpoint->record.identity.run_id.empty())
+      run_identity = checkpoint->record.identity;
+    else if (checkpoint)
+      run_identity = new_run_identity(checkpoint->scene.file_name, checkpoint->scene.text,
+                                      checkpoint->scene.overrides);
+    else
+      run_identity = new_run_identity(prm.file_name(), prm.file_text(), prm.override_list());
     {
       Subsection s(prm, "Simulation");
       name     = prm.get("Name");
@@ -467,6 +480,9 @@ namespace lamella
             Subsection s(prm, "Output");
             prm.fail("Directory", "cannot create it: " + ec.message());
           }
+        // Where this session writes: a resume elsewhere is then seen
+        // (app/run_folder.h).
+        run_identity.directory = fs::canonical(output_directory, ec).string();
       }
 
     std::ostringstream   timer_log;
@@ -536,6 +552,8 @@ namespace lamella
       record.last                  = summary.final;
       record.fields                = fields.series();
       record.diagnostics_bytes     = diagnostics.csv_bytes();
+      record.diagnostics_digest    = diagnostics.csv_digest();
+      record.identity              = run_identity;
       for (const auto &stage : stages)
         record.stage_states.push_back(stage->carried_state());
       fill_timing();
@@ -701,7 +719,10 @@ namespace lamella
   {
     AtomicFile file(output_directory + "/summary.json");
     auto      &out = file.stream();
-    out << "{\n  \"scene\": " << json_string(name) << ",\n  \"status\": "
+    out << "{\n  \"scene\": " << json_string(name)
+        << ",\n  \"run_id\": " << json_string(run_identity.run_id)
+        << ",\n  \"scene_digest\": " << json_string(run_identity.scene_digest)
+        << ",\n  \"status\": "
         << json_string(s.status) << ",\n  \"diagnosis\": " << json_string(s.diagnosis)
         << ",\n  \"vertices\": " << film.mesh.n_vertices()
         << ",\n  \"triangles\": " << film.mesh.n_triangles()

@@ -1,6 +1,7 @@
 #include <lamella/base/errors.h>
 #include <lamella/io/atomic_file.h>
 #include <lamella/io/checkpoint.h>
+#include <lamella/io/digest.h>
 
 #include <boost/archive/text_iarchive.hpp>
 #include <boost/archive/text_oarchive.hpp>
@@ -9,7 +10,6 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
-#include <iomanip>
 #include <map>
 #include <sstream>
 
@@ -25,14 +25,6 @@ namespace lamella
   {
     constexpr char          magic[8]   = {'L', 'M', 'L', 'A', 'C', 'K', 'P', 'T'};
     constexpr std::uint32_t byte_order = 0x01020304;
-
-    std::uint64_t fnv1a(const char *data, std::size_t n,
-                        std::uint64_t hash = 0xcbf29ce484222325ull)
-    {
-      for (std::size_t k = 0; k < n; ++k)
-        hash = (hash ^ static_cast<unsigned char>(data[k])) * 0x100000001b3ull;
-      return hash;
-    }
 
     /// Plain values in this machine's byte order (the byte-order mark
     /// refuses a file from another).
@@ -299,6 +291,16 @@ namespace lamella
       w.put(record.diagnostics_bytes);
       w.put(record.wall_time);
     });
+    // Which run this is (app/run_folder.h refuses a checkpoint copied into
+    // another run's folder): a section of its own, so OUTP keeps its layout
+    // and a checkpoint from before it still reads.
+    payload.section("RUNI", [&](ByteWriter &w) {
+      w.put(record.identity.run_id);
+      w.put(record.identity.scene_digest);
+      w.put(record.identity.scene_file);
+      w.put(record.identity.directory);
+      w.put(record.diagnostics_digest);
+    });
 
     ByteWriter header;
     header.bytes.append(magic, sizeof magic);
@@ -404,6 +406,15 @@ namespace lamella
         c.record.fields.xdmf_entries = deserialized(outputs.get_string());
         c.record.diagnostics_bytes   = outputs.get<std::uint64_t>();
         c.record.wall_time           = outputs.get<double>();
+        if (sections.count("RUNI"))
+          {
+            auto &run                      = section("RUNI");
+            c.record.identity.run_id       = run.get_string();
+            c.record.identity.scene_digest = run.get_string();
+            c.record.identity.scene_file   = run.get_string();
+            c.record.identity.directory    = run.get_string();
+            c.record.diagnostics_digest    = run.get<std::uint64_t>();
+          }
         return c;
       }
     catch (const Truncated &)
@@ -424,8 +435,6 @@ namespace lamella
     // Static runs keep the digests they had before surfaces moved.
     if (!film.normal_velocity.empty() || !film.air_volume_target.empty())
       put_motion(w, film);
-    std::ostringstream hex;
-    hex << std::hex << std::setw(16) << std::setfill('0') << fnv1a(w.bytes.data(), w.bytes.size());
-    return hex.str();
+    return hex_digits(fnv1a(w.bytes.data(), w.bytes.size()));
   }
 } // namespace lamella

@@ -1,6 +1,7 @@
 #include <lamella/base/errors.h>
 #include <lamella/io/atomic_file.h>
 #include <lamella/io/diagnostics.h>
+#include <lamella/io/digest.h>
 #include <lamella/mesh/region_labels.h>
 #include <lamella/physics/film_forces.h>
 #include <lamella/physics/thickness_waves.h>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
+#include <vector>
 
 namespace lamella
 {
@@ -90,6 +92,26 @@ namespace lamella
     if (!csv)
       throw OutputError(file_name + ": cannot write: " + system_reason());
     bytes_written = std::strlen(csv_header);
+    digest        = fnv1a(csv_header, bytes_written);
+  }
+
+  bool Diagnostics::prefix_digest(const std::string &file_name, std::uint64_t bytes,
+                                  std::uint64_t &digest)
+  {
+    std::ifstream in(file_name, std::ios::binary);
+    if (!in)
+      return false;
+    digest = fnv1a(nullptr, 0);
+    std::vector<char> block(1 << 16);
+    while (bytes > 0)
+      {
+        const std::uint64_t n = std::min<std::uint64_t>(bytes, block.size());
+        if (!in.read(block.data(), n))
+          return false;
+        digest = fnv1a(block.data(), n, digest);
+        bytes -= n;
+      }
+    return true;
   }
 
   bool Diagnostics::continue_csv(const std::string &file_name, std::uint64_t bytes)
@@ -97,7 +119,7 @@ namespace lamella
     namespace fs = std::filesystem;
     std::error_code ec;
     const auto      size = fs::file_size(file_name, ec);
-    if (ec || size < bytes)
+    if (ec || size < bytes || !prefix_digest(file_name, bytes, digest))
       {
         open_csv(file_name);
         return false;
@@ -127,10 +149,12 @@ namespace lamella
     row << ',' << r.solver_iterations << ',' << r.solver_residual << ',' << r.mass_fixup << ','
         << r.volume_drift << ',' << r.max_normal_speed << '\n';
     // Flushed: a killed run keeps every row it made.
-    errno = 0;
-    csv << row.str() << std::flush;
+    const std::string line = row.str();
+    errno                  = 0;
+    csv << line << std::flush;
     if (!csv)
       throw OutputError(csv_name + ": cannot write: " + system_reason());
-    bytes_written += row.str().size();
+    bytes_written += line.size();
+    digest = fnv1a(line.data(), line.size(), digest);
   }
 } // namespace lamella

@@ -5,6 +5,7 @@
 
 #include <lamella/base/parameters.h>
 #include <lamella/io/diagnostics.h>
+#include <lamella/io/run_identity.h>
 #include <lamella/physics/film_state.h>
 #include <lamella/physics/stage.h>
 #include <lamella/render/film_renderer.h>
@@ -73,6 +74,12 @@ namespace lamella
       step_observer = std::move(observer);
     }
 
+    /// Lines for the user before a resumed run starts (app/run_folder.h):
+    /// a moved folder, a scene file edited since the run started.
+    const std::vector<std::string> &notes() const { return resume_notes; }
+    /// Which run this is; kept across resumes (summary.json "run_id").
+    const RunIdentity &identity() const { return run_identity; }
+
     const FilmState &state() const { return film; }
     double           time_step() const { return dt; }
     unsigned int     n_steps() const { return steps; }
@@ -114,6 +121,8 @@ namespace lamella
 
     std::function<void(const FilmState &)> step_observer;
 
+    RunIdentity                run_identity;
+    std::vector<std::string>   resume_notes;
     std::string                resumed_from; ///< the checkpoint file, when resuming
     std::unique_ptr<RunRecord> resumed;      ///< its record of the run so far
   };

@@ -2,6 +2,7 @@
 
 #include <lamella/io/diagnostics.h>
 #include <lamella/io/output.h>
+#include <lamella/io/run_identity.h>
 #include <lamella/physics/film_state.h>
 
 #include <cstdint>
@@ -29,10 +30,13 @@ namespace lamella
     DiagnosticsRow      initial, last;          ///< summary.json's "initial" and "final"
     FieldSeries         fields;                 ///< VTU/HDF5 count and index records
     std::uint64_t       diagnostics_bytes = 0;  ///< length of diagnostics.csv
+    std::uint64_t       diagnostics_digest = 0; ///< FNV-1a of those bytes (digest.h)
     double              wall_time = 0;          ///< wall seconds of the sessions so far
     /// Per listed stage, in order: what it carries between steps beyond
     /// FilmState (Stage::carried_state()).
     std::vector<std::vector<double>> stage_states;
+    /// Which run this is (empty run_id: a checkpoint from before RUNI).
+    RunIdentity identity;
   };
 
   /// A checkpoint read back. film holds the model's mesh and every field;

@@ -59,8 +59,14 @@ namespace lamella
     /// killed run wrote after the checkpoint and appends. Returns false (and
     /// starts a new file) when the file is missing or shorter.
     bool continue_csv(const std::string &file_name, std::uint64_t bytes);
-    /// Length of the file so far (what a checkpoint records).
+    /// Length of the file so far and the FNV-1a of its bytes (what a
+    /// checkpoint records, so that a resume can tell the run's own file).
     std::uint64_t csv_bytes() const { return bytes_written; }
+    std::uint64_t csv_digest() const { return digest; }
+    /// FNV-1a of the first @p bytes of @p file_name; false if the file is
+    /// missing or shorter.
+    static bool prefix_digest(const std::string &file_name, std::uint64_t bytes,
+                              std::uint64_t &digest);
     void append(const DiagnosticsRow &row);
 
   private:
@@ -69,5 +75,6 @@ namespace lamella
     std::ofstream             csv;
     std::string               csv_name;
     std::uint64_t             bytes_written = 0;
+    std::uint64_t             digest = 0;
   };
 } // namespace lamella
