@@ -9,8 +9,8 @@
 //     from before foams existed, doc/benchmark.md).
 //  4. the authors' 10bubbles moving (normal motion): the flow's geometry
 //     refresh against the static step, per linear solver.
-// Release build. Writes doc/data/foam_benchmark.csv and
-// foam_benchmark_moving.csv.
+// Release build. Writes foam_benchmark.csv and foam_benchmark_moving.csv
+// into --csv-dir only (doc/data for the figures in doc/benchmark.md).
 //
 //   lamella-foam-benchmark [--source-dir DIR] [--csv-dir DIR] [--steps N]
 
@@ -54,17 +54,19 @@ namespace
 
 int main(int argc, char **argv)
 {
+  std::string  src = ".", csv_dir;
+  unsigned int steps = 200;
+  benchmarks::CommandLine cli("lamella-foam-benchmark",
+                              "Cost of film flow on foams: ms per step on 10bubbles.obj, a gmsh bubble "
+                              "cluster and giantBubble.obj (doc/benchmark.md).");
+  cli.source_dir(src);
+  cli.csv_dir(csv_dir, "foam_benchmark.csv and foam_benchmark_moving.csv");
+  cli.count("--steps", "steps of 1 ms per case", steps, 1);
+  cli.parse(argc, argv);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
-  benchmarks::Options options;
-  options.steps = 200;
-  if (!benchmarks::parse_options(argc, argv, "lamella-foam-benchmark", options))
-    return 1;
-  const std::string  src = options.source_dir, csv_dir = options.csv_dir;
-  const unsigned int steps = options.steps;
   try
     {
-      std::filesystem::create_directories(csv_dir);
-      std::ofstream csv(csv_dir + "/foam_benchmark.csv");
+      std::ofstream csv = benchmarks::csv_file(csv_dir, "foam_benchmark.csv");
       csv << "mesh,vertices,triangles,solver,threads,ms_per_step,advection_ms,scheme_ms\n";
       const auto case_row = [&](const std::string &name, const std::string &scene,
                                 const std::vector<std::string> &overrides, const std::string &solver) {
@@ -101,7 +103,7 @@ int main(int argc, char **argv)
       // shape, against the static step above.
       if (std::filesystem::exists(ten))
         {
-          std::ofstream moving(csv_dir + "/foam_benchmark_moving.csv");
+          std::ofstream moving = benchmarks::csv_file(csv_dir, "foam_benchmark_moving.csv");
           moving << "solver,threads,flow_ms,geometry_refresh_ms,scheme_ms,advection_ms,motion_ms\n";
           std::cout << "10bubbles.obj moving (film flow + normal motion), 30 steps of 1 ms:\n";
           for (const std::string solver : {"auto", "direct", "amg"})
