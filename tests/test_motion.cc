@@ -728,16 +728,16 @@ namespace
     check("double bubble: each film keeps its liquid (worst film, both meshes)",
           std::max(liquid_error[0], liquid_error[1]) < 0.01, std::max(liquid_error[0], liquid_error[1]),
           "< 1 % (the films' areas change by " + text(area_change.back()) + ")");
-    // The films stretch by at most 2.4 % from the flat-middle start, so the
-    // thickness should stay within a few per cent of 500 nm; next to the
-    // ring, which slides ~0.3 mm along the larger bubble's film (a fifth of
-    // a cell) while vertices move normally, it departs by up to 23 % / 39 %
-    // (mesh, not physics: it grows with refinement). Bounded so that no
-    // vertex's area halved or grew by half.
+    // The films stretch by at most 2.4 % from the flat-middle start, more
+    // next to the ring, where the flat film bulges and the outer films
+    // turn: measured 474..521 nm (3 mm) and 477..523 nm (1.5 mm), the same
+    // on both meshes. Before the tangential relaxation stopped stretching
+    // the film it slid (doc/motion.md), 387..622 and 385..693 nm, growing
+    // with refinement.
     check("double bubble: thickness range, both meshes (from a uniform 500 nm)",
-          std::min(thickness_low[0], thickness_low[1]) > 250 && std::max(thickness_high[0], thickness_high[1]) < 750,
+          std::min(thickness_low[0], thickness_low[1]) > 460 && std::max(thickness_high[0], thickness_high[1]) < 540,
           text(std::min(thickness_low[0], thickness_low[1])) + " .. " +
-            text(std::max(thickness_high[0], thickness_high[1])) + " nm (expected within 250 .. 750)");
+            text(std::max(thickness_high[0], thickness_high[1])) + " nm (expected within 460 .. 540)");
   }
 
   /// A vertex on a Plateau border moves in the plane normal to the border
