@@ -248,6 +248,115 @@ expect_error "initial velocity without film flow refused" 1 "Initial conditions/
   && pass "-s Mesh/Source=rectangle on a scene with a mesh file runs" \
   || { fail "-s Mesh/Source=rectangle refused"; cat "$work/err"; }
 
+# --- entries that act on nothing, errors that mislead (issue 16) --------------
+# A small bubble for the normal motion (icosphere level 1: 42 vertices).
+bubble="subsection Simulation
+  set Stages = normal motion
+end
+subsection Mesh
+  set Source = icosphere
+  subsection Icosphere
+    set Refinement level = 1
+  end
+end"
+scene "$work/nm_method.prm" "$bubble
+subsection Linear solver
+  set Method = amg
+end"
+expect_error "Linear solver/Method with only normal motion refused, naming the motion's own entry" 1 \
+  "nm_method.prm:18: Linear solver/Method = 'amg': only stage 'film flow' or 'thickness waves' reads this entry, and Simulation/Stages does not list it (normal motion): it would have no effect; the normal motion's solver is Normal motion/Solver" \
+  "$work/nm_method.prm"
+scene "$work/nm_tolerance.prm" "$bubble"
+"$lamella" "$work/nm_tolerance.prm" -s "Linear solver/Tolerance=1e-8" -s "Output/Directory=" > /dev/null 2> "$work/err" \
+  && pass "Linear solver/Tolerance with normal motion runs (the motion's CG reads it)" \
+  || { fail "Linear solver/Tolerance with normal motion refused"; cat "$work/err"; }
+scene "$work/nm_solver.prm" "$bubble
+subsection Normal motion
+  set Integrator = symplectic euler
+  set Solver     = amg
+end"
+expect_error "Normal motion/Solver under symplectic Euler refused" 1 \
+  "nm_solver.prm:19: Normal motion/Solver = 'amg': read only when Normal motion/Integrator is 'semi-implicit', and it is 'symplectic euler' (" \
+  "$work/nm_solver.prm"
+scene "$work/nm_reuse.prm" "$bubble
+subsection Normal motion
+  set Integrator           = symplectic euler
+  set Preconditioner reuse = 5
+end"
+expect_error "Preconditioner reuse under symplectic Euler refused" 1 \
+  "nm_reuse.prm:19: Normal motion/Preconditioner reuse = '5': read only when Normal motion/Integrator is 'semi-implicit'" \
+  "$work/nm_reuse.prm"
+expect_error "Preconditioner reuse with Solver = cg refused" 1 \
+  "Normal motion/Preconditioner reuse = '5': read only when Normal motion/Solver is 'amg', and it is 'cg'" \
+  "$work/nm_reuse.prm" -s "Normal motion/Integrator=semi-implicit"
+expect_error "Volume change time without Bubble volumes refused" 1 \
+  "Normal motion/Volume change time = '2': read only when Normal motion/Bubble volumes is given" \
+  "$work/nm_tolerance.prm" -s "Normal motion/Volume change time=2"
+scene "$work/nm_impulse.prm" "$bubble
+subsection Normal motion
+  set Bubble volumes     = 1: 1e-4
+  set Volume change time = 0
+end"
+expect_error "a volume change within one step refused" 1 \
+  "nm_impulse.prm:19: Normal motion/Volume change time = '0': the Bubble volumes would be reached within one step" \
+  "$work/nm_impulse.prm"
+scene "$work/nm_region.prm" "$bubble
+subsection Normal motion
+  set Bubble volumes = 5: 1e-5
+end"
+expect_error "Bubble volumes of no bubble blamed on its own line" 1 \
+  "nm_region.prm:18: Normal motion/Bubble volumes = '5: 1e-5': region 5 is no bubble of this mesh (its bubbles: 1)" \
+  "$work/nm_region.prm"
+scene "$work/nm_quality.prm" "subsection Simulation
+  set Stages = normal motion
+end
+subsection Mesh
+  subsection Rectangle
+    set Subdivisions = 1, 100
+  end
+end"
+expect_error "an input mesh below Minimum quality refused at start-up" 1 \
+  "nm_quality.prm (default value): Normal motion/Minimum quality = '0.05': the input mesh is below it before anything moved: 200 of 200 triangles" \
+  "$work/nm_quality.prm"
+scene "$work/twins.prm" "subsection Mesh
+  set Source = bubble cluster
+  subsection Bubble cluster
+    set Bubbles = 0, 0, 0, 0.03; 0.05, 0, 0, 0.03; 0, 0, 0, 0.03
+  end
+end"
+expect_error "two identical spheres named as bubbles" 1 \
+  "twins.prm:11: Mesh/Bubble cluster/Bubbles = '0, 0, 0, 0.03; 0.05, 0, 0, 0.03; 0, 0, 0, 0.03': bubbles 1 and 3 are the same sphere" \
+  "$work/twins.prm"
+expect_error "nearly coinciding spheres: gmsh's slivers blamed on the two bubbles" 1 \
+  "bubbles 2 and 3 come closest to touching or coinciding (their surfaces within 0.001 m of it, Mesh size 0.01 m)" \
+  "$work/twins.prm" -s "Mesh/Bubble cluster/Bubbles=0, 0, 0, 0.03; 0.04, 0, 0, 0.03; 0.041, 0, 0, 0.03" \
+  -s "Mesh/Bubble cluster/Mesh size=0.01"
+
+# A scene for an older lamella: the moved entry's new place, with file:line.
+scene "$work/old.prm" "subsection Film flow
+  set Gravity = 0, 0, -9.81
+end"
+expect_error "a moved entry names its new place" 1 \
+  "old.prm:9: Film flow/Gravity = '0, 0, -9.81': this entry is now Physics/Gravity" "$work/old.prm"
+expect_error "a moved entry given by -s names its new place" 1 \
+  "Film flow/Gravity: this entry is now Physics/Gravity" "$work/good.prm" -s "Film flow/Gravity=0, 0, 0"
+
+# Evaporated away: the run stops, exit 4, whether the film is still or moves.
+expect_error "a still film evaporated to nothing stops" 4 \
+  "step 6 (t = 0.05 -> 0.06 s), stage 'evaporation': the film evaporated: thickness 0 at 289 of 289 vertices" \
+  "$work/good.prm" -s "Simulation/Stages=thickness waves, evaporation" -s "Evaporation/Rate=9000" \
+  -s "Simulation/End time=0.2" -s "Output/Directory=$work/evaporated"
+grep -q '"status": "film evaporated"' "$work/evaporated/summary.json" \
+  && grep -q '"final": {"step": 5, ' "$work/evaporated/summary.json" \
+  && pass "summary.json: film evaporated, final = step 5 (the last whole film)" \
+  || { fail "summary.json of the evaporated film"; grep -E 'status|final' "$work/evaporated/summary.json"; }
+# (It used to end in the next step with "the velocity became non-finite":
+# a vertex of no mass.)
+expect_error "a moving film evaporated to nothing stops as evaporated" 4 \
+  "step 3 (t = 0.02 -> 0.03 s), stage 'evaporation': the film evaporated" \
+  "$work/nm_tolerance.prm" -s "Simulation/Stages=normal motion, evaporation" -s "Evaporation/Rate=20000" \
+  -s "Simulation/End time=0.05" -s "Output/Directory="
+
 # --- numerical stops name their cause; summary.json keeps the last valid state -
 grep -q '"final": {"step": 2, ' "$work/blowup/summary.json" \
   && pass "summary.json final = step 2, the last valid state (stopped in step 3, no diagnostics row yet)" \

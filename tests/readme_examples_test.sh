@@ -72,10 +72,17 @@ example "conflicting stages" scene.prm
 printf 'subsection Simulation\n  set Stages = film flow\nend\nsubsection Thickness waves\n  set Fixed-thickness wires = 1, 2\nend\n' > scene.prm
 example "entry of an unlisted stage" scene.prm
 
+printf 'subsection Simulation\n  set Stages = normal motion\nend\nsubsection Normal motion\n  set Integrator = symplectic euler\n  set Solver = amg\nend\n' > scene.prm
+example "entry its stage reads only with another setting" scene.prm
+printf 'subsection Film flow\n  set Gravity = 0, 0, -9.81\nend\n' > scene.prm
+example "moved entry" scene.prm
+
 square=("$src/prm/capillary_waves_square.prm" -s "Output/Directory=" -s "Output/Progress=false"
         -s "Thickness waves/Integrator=symplectic euler" -s "Simulation/Time step=0.1")
 example "explicit step above the limit" "${square[@]}"
 example "blow-up stopped with its cause" "${square[@]}" -s "Thickness waves/Check stability limit=false"
+example "film evaporated" "$src/prm/capillary_waves_square.prm" -s "Output/Directory=" -s "Output/Progress=false" \
+  -s "Simulation/Stages=thickness waves, evaporation" -s "Evaporation/Rate=1000"
 
 # Every example line of the README's "When something is wrong" is one of
 # those printed above.

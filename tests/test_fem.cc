@@ -304,6 +304,58 @@ namespace
     expect_error("three triangles on one edge", [&] { validate_and_orient(fin, "fin"); },
                  "non-manifold");
 
+    // Issue 16. A physical surface named like a label but malformed is
+    // refused (it used to be dropped and the mesh labelled automatically);
+    // a name of its own is no label.
+    const std::string geo = results_file("label.geo");
+    const auto        write_geo = [&](const std::string &name) {
+      std::ofstream(geo) << "Point(1) = {0, 0, 0, 0.05}; Point(2) = {0.1, 0, 0, 0.05}; Point(3) = {0, 0.1, 0, 0.05};\n"
+                            "Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 1};\n"
+                            "Curve Loop(1) = {1, 2, 3}; Plane Surface(1) = {1};\n"
+                            "Physical Surface(\""
+                         << name << "\") = {1};\n";
+    };
+    for (const std::string name : {"regions 1", "regions a b", "regions 0 0 0", "0 0 0", "regions -1 0"})
+      {
+        write_geo(name);
+        expect_error("gmsh physical surface '" + name + "' refused", [&] { read_gmsh(geo); },
+                     "label.geo: physical surface 1 '" + name + "' is no region label");
+      }
+    write_geo("film");
+    check("gmsh physical surface 'film' is no label", !read_gmsh(geo).labelled(), 1, "unlabelled");
+    write_geo("regions 0 0");
+    check("gmsh physical surface 'regions 0 0' labels", read_gmsh(geo).regions.at(0) == std::array<int, 2>{{0, 0}},
+          0, "{0, 0}");
+
+    // Two tetrahedra sharing the face z = 0 (bubble 1 above, 2 below),
+    // after three vertices no face uses.
+    const std::string twin = results_file("double.obj"), labels = results_file("double.txt");
+    std::ofstream(twin) << "v 9 9 9\nv 8 8 8\nv 7 7 7\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 0 0 -1\n"
+                           "f 4 6 5\nf 4 5 7\nf 4 7 6\nf 5 6 7\nf 4 8 5\nf 4 6 8\nf 5 8 6\n";
+    const auto labelled_twin = [&](const std::string &label_text) {
+      std::ofstream(labels) << label_text;
+      SurfaceMesh mesh = read_obj(twin);
+      mesh.regions     = read_face_labels(labels, mesh.n_triangles());
+      validate_and_orient(mesh, "double.obj");
+      return mesh;
+    };
+    const std::string good_labels = "3\n7\n1 2\n1 0\n1 0\n1 0\n2 0\n2 0\n2 0\n";
+    check("labelled double tetrahedron: 5 vertices used of 8", labelled_twin(good_labels).n_vertices() == 5,
+          labelled_twin(good_labels).n_vertices(), "5");
+    expect_error("a face-label file longer than its header", [&] { labelled_twin(good_labels + "\n1 0\n"); },
+                 "double.txt:11: more face labels than the 7 faces line 2 declares");
+    check("blank lines after the labels are no labels", labelled_twin(good_labels + "\n \n").n_triangles() == 7, 0,
+          "read");
+    // Label errors name the vertices by the OBJ's numbers (4 and 5 here,
+    // not 1 and 2 after the unused vertices are dropped).
+    expect_error("a label error names the OBJ's vertices", [&] { labelled_twin("3\n7\n2 1\n1 0\n1 0\n1 0\n2 0\n2 0\n2 0\n"); },
+                 "double.obj: at edge (4, 5) triangles");
+    // Per-region arrays are indexed by label: 10^8 made each 10^8 long.
+    expect_error("a bubble label of 10^8",
+                 [&] { labelled_twin("100000001\n7\n1 100000000\n1 0\n1 0\n1 0\n100000000 0\n100000000 0\n100000000 0\n"); },
+                 "double.obj: region labels must be 1..N for N bubbles, without gaps (here N = 2), but triangle 1 has "
+                 "label 100000000 and no triangle has 2");
+
     // gmsh: .geo meshed by gmsh, physical curves become wire ids 1..4.
     SurfaceMesh frame = read_mesh(std::string(LAMELLA_SOURCE_DIR) + "/meshes/square_frame.geo");
     validate_and_orient(frame, "square_frame.geo");

@@ -17,6 +17,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 #include <tuple>
 
@@ -484,13 +486,16 @@ namespace
   }
   /// Constant-rate evaporation (section 3.6) after the flow step: a still,
   /// uniform film thins by exactly rate x time and loses that mass; a film
-  /// evaporated away stays at zero (never negative).
+  /// evaporated away stops the run (FilmEvaporated: the model has no
+  /// holes) in the step that thins it to zero, the step before it final.
   void evaporation()
   {
     const auto run = [](double rate) {
-      Simulation sim(newton, quiet({"Simulation/Stages=film flow, evaporation", "Physics/Gravity=0, 0, 0",
-                              "Evaporation/Rate=" + number(rate), "Simulation/Time step=0.01",
-                              "Simulation/End time=1"}));
+      auto o = quiet({"Simulation/Stages=film flow, evaporation", "Physics/Gravity=0, 0, 0",
+                      "Evaporation/Rate=" + number(rate), "Simulation/Time step=0.01", "Simulation/End time=1"});
+      // summary.json only: where the run stopped.
+      o.insert(o.end(), {"Output/Directory=" + results_file("evaporation"), "Output/Formats=", "Images/Interval=0"});
+      Simulation sim(newton, o);
       return sim.run().final;
     };
     const DiagnosticsRow slow = run(10);
@@ -499,10 +504,27 @@ namespace
           slow.max_thickness_nm, "490");
     check("evaporation 10 nm/s for 1 s: 2 % of the mass gone", std::abs(slow.mass_drift - 0.02) < 1e-12,
           slow.mass_drift, "0.02");
-    const DiagnosticsRow gone = run(600);
-    check("evaporated film stays at zero thickness (to round-off)",
-          std::abs(gone.min_thickness_nm) < 1e-9 && std::abs(gone.max_thickness_nm) < 1e-9,
-          gone.max_thickness_nm, "0");
+    // 500 nm at 6 nm per step: 2 nm left after step 83, gone in step 84.
+    try
+      {
+        run(600);
+        check("a film evaporated away stops the run", false, 0, "FilmEvaporated");
+      }
+    catch (const FilmEvaporated &e)
+      {
+        std::cout << "  message: " << e.what() << "\n";
+        check("a film evaporated away stops the run in step 84",
+              std::string(e.what()).find("step 84 (t = 0.83 -> 0.84 s), stage 'evaporation': the film evaporated") !=
+                std::string::npos,
+              84, "step 84");
+      }
+    std::ifstream     summary(results_file("evaporation") + "/summary.json");
+    const std::string json((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+    check("summary.json: status 'film evaporated', final = step 83 with 2 nm left",
+          json.find("\"status\": \"film evaporated\"") != std::string::npos &&
+            json.find("\"final\": {\"step\": 83, ") != std::string::npos &&
+            json.find("\"min_thickness_nm\": 2,") != std::string::npos,
+          json.size(), "status and final row");
   }
 
   /// Final thickness [m] of a quiet run of the Newton scene.

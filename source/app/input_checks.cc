@@ -153,6 +153,15 @@ namespace lamella
       prm.fail(path.back(), problem);
     }
 
+    /// Where the entry at @p path was set (Parameters::origin).
+    std::string origin_at(Parameters &prm, const std::vector<std::string> &path)
+    {
+      std::vector<std::unique_ptr<Subsection>> inside;
+      for (unsigned int k = 0; k + 1 < path.size(); ++k)
+        inside.push_back(std::make_unique<Subsection>(prm, path[k]));
+      return prm.origin(path.back());
+    }
+
     std::string listed(const std::vector<std::string> &stages)
     {
       std::string out;
@@ -185,10 +194,21 @@ namespace lamella
 
     // Who reads each subsection: the selectable modules' own ones, and the
     // shared ones only some stages read.
+    // An entry a selected stage reads may still act only with one of its
+    // stage's settings: Normal motion/Solver only for the semi-implicit
+    // integrator.
+    struct Setting
+    {
+      std::string              entry;  ///< "Normal motion/Integrator"
+      std::vector<std::string> values; ///< it acts with one of these
+      bool                     unless = false; ///< or: with none of these
+    };
     struct Owner
     {
       std::string              family, selector; ///< "stage", "Simulation/Stages"
       std::vector<std::string> names;            ///< any of these selected makes it act
+      std::vector<Setting>     needs = {};       ///< and all of these hold
+      std::string              note  = {};       ///< appended to the refusal
     };
     std::map<std::string, Owner> owner;
     for (const auto &e : Registry<FlowScheme>::entries())
@@ -204,6 +224,17 @@ namespace lamella
     owner["Physics/Surface tension"]    = {"stage", "Simulation/Stages", {"normal motion"}};
     owner["Physics/Gravity"]            = {"stage", "Simulation/Stages", {"film flow", "normal motion"}};
     owner["Initial conditions/Velocity"] = {"stage", "Simulation/Stages", {"film flow"}};
+    // The shared linear solver: the normal motion takes only its tolerance
+    // and iteration cap (its matrix changes every step: its own Solver).
+    owner["Linear solver"]        = {"stage", "Simulation/Stages", {"film flow", "thickness waves", "normal motion"}};
+    owner["Linear solver/Method"] = {"stage", "Simulation/Stages", {"film flow", "thickness waves"}, {},
+                                     "; the normal motion's solver is Normal motion/Solver"};
+    const std::vector<Setting> semi_implicit = {{"Normal motion/Integrator", {"semi-implicit"}}};
+    owner["Normal motion/Solver"] = {"stage", "Simulation/Stages", {"normal motion"}, semi_implicit};
+    owner["Normal motion/Preconditioner reuse"] = {
+      "stage", "Simulation/Stages", {"normal motion"}, {semi_implicit[0], {"Normal motion/Solver", {"amg"}}}};
+    owner["Normal motion/Volume change time"] = {
+      "stage", "Simulation/Stages", {"normal motion"}, {{"Normal motion/Bubble volumes", {""}, true}}};
 
     dealii::ParameterHandler defaults;
     declare(defaults);
@@ -250,7 +281,34 @@ namespace lamella
         for (const auto &name : o->names)
           acts = acts || std::find(chosen.begin(), chosen.end(), name) != chosen.end();
         if (acts)
-          continue;
+          {
+            for (const auto &need : o->needs)
+              {
+                // As for modules: a -s that changes the setting leaves
+                // the file's entries that depend on it alone.
+                if (!by_override && given.count(need.entry) && given.at(need.entry))
+                  continue;
+                const auto  at    = split_path(need.entry);
+                const auto  value = without_spaces(value_at(prm.handler(), at));
+                bool        found = false;
+                std::string choices;
+                for (const auto &v : need.values)
+                  {
+                    found = found || value == without_spaces(v);
+                    choices += (choices.empty() ? "'" : " or '") + v + "'";
+                  }
+                if (found != need.unless)
+                  continue;
+                const bool given_at_all = need.unless && need.values == std::vector<std::string>{""};
+                refuse(prm, path,
+                       "read only when " + need.entry +
+                         (given_at_all ? " is given, and it is empty"
+                                       : (need.unless ? " is not " : " is ") + choices + ", and it is '" +
+                                           value_at(prm.handler(), at) + "'") +
+                         " (" + origin_at(prm, at) + "): it would have no effect" + o->note);
+              }
+            continue;
+          }
         std::string readers;
         for (const auto &name : o->names)
           readers += (readers.empty() ? "'" : " or '") + name + "'";
@@ -259,7 +317,7 @@ namespace lamella
                  (o->family == "stage" ? " does not list it (" + listed(stages) + ")"
                   : chosen.empty()      ? " does not apply (no 'film flow' stage)"
                                         : " is '" + chosen.front() + "'") +
-                 ": it would have no effect");
+                 ": it would have no effect" + o->note);
       }
   }
 } // namespace lamella

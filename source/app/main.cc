@@ -32,7 +32,8 @@ namespace
     "solution with observed orders and wall times, as text, CSV and a gnuplot\n"
     "chart of error against time (Output/Directory/study/convergence.*).\n"
     "Exit codes: 0 done, 1 bad input or an output that cannot be written,\n"
-    "2 internal error, 3 numerical breakdown, 130/143 stopped by SIGINT/SIGTERM.\n";
+    "2 internal error, 3 numerical breakdown, 4 the film evaporated (thickness 0\n"
+    "somewhere: the model has no holes), 130/143 stopped by SIGINT/SIGTERM.\n";
 }
 
 int main(int argc, char **argv)
@@ -139,6 +140,11 @@ int main(int argc, char **argv)
     {
       std::cerr << "lamella: stopped: " << e.what() << std::endl;
       return 3;
+    }
+  catch (const FilmEvaporated &e)
+    {
+      std::cerr << "lamella: stopped: " << e.what() << std::endl;
+      return 4;
     }
   catch (const RunInterrupted &e)
     {

@@ -280,7 +280,7 @@ namespace lamella
         {
           stage->initialize(film, dt);
         }
-      catch (const InputError &e)
+      catch (const UnstableTimeStep &e)
         {
           Subsection s(prm, "Simulation");
           throw InputError(prm.origin("Time step") + ": " + e.what());
@@ -582,7 +582,7 @@ namespace lamella
             film.report = StepReport();
             const StepStart start(film);
             std::string     failure;
-            bool            out_of_range = false;
+            bool            out_of_range = false, evaporated = false;
             for (unsigned int k = 0; k < stages.size() && failure.empty(); ++k)
               {
                 dealii::TimerOutput::Scope scope(timer, stage_names[k]);
@@ -596,6 +596,11 @@ namespace lamella
                   {
                     failure = where(stage_names[k]) + e.what();
                   }
+                catch (const FilmEvaporated &e)
+                  {
+                    failure    = where(stage_names[k]) + e.what();
+                    evaporated = true;
+                  }
               }
             if (!failure.empty())
               {
@@ -607,6 +612,8 @@ namespace lamella
                     if (const std::string note = s->diagnose(film, dt); !note.empty())
                       failure += "; " + note;
                 summary.final = diagnostics.measure(film, exact_thickness.get());
+                if (evaporated)
+                  throw FilmEvaporated(failure);
                 throw NumericalBreakdown(failure);
               }
             film.step = n;
@@ -663,6 +670,11 @@ namespace lamella
         summary.status    = "numerical breakdown";
         summary.diagnosis = breakdown.what();
       }
+    catch (const FilmEvaporated &end)
+      {
+        summary.status    = "film evaporated";
+        summary.diagnosis = end.what();
+      }
     catch (const OutputError &failure)
       {
         summary.status    = "output failed";
@@ -690,6 +702,8 @@ namespace lamella
         }
     if (summary.status == "numerical breakdown")
       throw NumericalBreakdown(summary.diagnosis);
+    if (summary.status == "film evaporated")
+      throw FilmEvaporated(summary.diagnosis);
     if (summary.status == "interrupted")
       throw RunInterrupted(summary.diagnosis, interruption.requested());
     if (summary.status == "output failed")

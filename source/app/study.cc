@@ -230,6 +230,10 @@ namespace lamella
           {
             throw NumericalBreakdown(which + e.what());
           }
+        catch (const FilmEvaporated &e)
+          {
+            throw FilmEvaporated(which + e.what());
+          }
         catch (const RunInterrupted &e)
           {
             throw RunInterrupted(which + e.what(), e.signal);

@@ -29,6 +29,51 @@ namespace lamella
         out += (out.empty() ? "" : "/") + p;
       return out;
     }
+
+    /// Entries an older lamella had elsewhere: old path -> where it is now.
+    /// deal.II only says "No entry with name <Gravity>"; a scene written
+    /// for an earlier version is told where the entry went.
+    const std::map<std::string, std::string> moved_entries = {
+      {"Film flow/Gravity", "Physics/Gravity"}, // when normal motion came (it reads gravity too)
+    };
+
+    /// "Film flow/Gravity is now Physics/Gravity: ..." or "" if @p path
+    /// did not move.
+    std::string moved(const std::string &path)
+    {
+      const auto it = moved_entries.find(path);
+      if (it == moved_entries.end())
+        return "";
+      return "this entry is now " + it->second + " (it moved in an earlier version of lamella): set it there";
+    }
+
+    /// The subsections open before line @p line of a parameter file's text,
+    /// as ParameterHandler reads them.
+    std::vector<std::string> sections_before(const std::string &text, unsigned int line)
+    {
+      std::istringstream       in(text);
+      std::vector<std::string> open;
+      std::string              row;
+      for (unsigned int number = 1; number < line && std::getline(in, row); ++number)
+        {
+          row = trim(row.substr(0, row.find('#')));
+          if (row.rfind("subsection ", 0) == 0)
+            open.push_back(collapse_whitespace(row.substr(11)));
+          else if (row == "end" && !open.empty())
+            open.pop_back();
+        }
+      return open;
+    }
+
+    /// Line @p line of @p text, without its comment.
+    std::string line_of(const std::string &text, unsigned int line)
+    {
+      std::istringstream in(text);
+      std::string        row;
+      for (unsigned int number = 1; number <= line && std::getline(in, row); ++number)
+        ;
+      return trim(row.substr(0, row.find('#')));
+    }
   } // namespace
 
   Parameters::Parameters(dealii::ParameterHandler &handler) : prm(handler) {}
@@ -59,7 +104,22 @@ namespace lamella
       {
         // deal.II says "Line <9> of file <a.prm>: ..."; say "a.prm:9: ...".
         static const std::regex where("^Line <([0-9]+)> of file <[^>]*>: ");
-        throw InputError(std::regex_replace(one_line(exc), where, file + ":$1: "));
+        static const std::regex undeclared("^Line <([0-9]+)> of file <[^>]*>: No entry with name <([^>]*)>");
+        const std::string       message = one_line(exc);
+        std::smatch             m;
+        if (std::regex_search(message, m, undeclared))
+          {
+            const unsigned int line = std::stoul(m[1]);
+            const std::string  path = join(sections_before(text, line)) + "/" + std::string(m[2]);
+            if (const std::string note = moved(path); !note.empty())
+              {
+                const std::string row   = line_of(text, line);
+                const auto        eq    = row.find('=');
+                const std::string value = eq == std::string::npos ? "" : trim(row.substr(eq + 1));
+                throw InputError(file + ":" + std::to_string(line) + ": " + path + " = '" + value + "': " + note);
+              }
+          }
+        throw InputError(std::regex_replace(message, where, file + ":$1: "));
       }
     apply_overrides();
   }
@@ -97,6 +157,9 @@ namespace lamella
       {
         for (; entered > 0; --entered)
           prm.leave_subsection();
+        const std::string where = join(path) + "/" + entry;
+        if (const std::string note = moved(where); !note.empty())
+          throw InputError(source + ": " + where + ": " + note);
         throw InputError(source + ": " + one_line(exc));
       }
     for (; entered > 0; --entered)

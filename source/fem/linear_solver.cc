@@ -19,7 +19,10 @@ namespace lamella
                       "on large meshes). 'cg': conjugate gradients with a Jacobi "
                       "preconditioner, started from the previous solution: the "
                       "fastest when the system is mass-dominated (c dt much smaller "
-                      "than the mesh size); slow for Poisson-like systems.");
+                      "than the mesh size); slow for Poisson-like systems. Read by film "
+                      "flow and thickness waves; the normal motion has its own "
+                      "(Normal motion/Solver) and takes only Tolerance and Max "
+                      "iterations from here.");
     prm.declare_entry("Tolerance", "1e-10", dealii::Patterns::Double(0, 1),
                       "CG stopping criterion: residual norm relative to the initial "
                       "residual (that of the previous step's solution), i.e. to the "

@@ -90,7 +90,8 @@ namespace lamella
         prm.declare_entry("Bubbles", "", dealii::Patterns::Anything(),
                           "Spheres 'x, y, z, r' [m] separated by ';' (e.g. '0, 0, 0, 0.03; "
                           "0.04, 0, 0, 0.025'); bubble k (from 1) is region k. Where spheres "
-                          "overlap, see Overlaps. Empty: place Number of bubbles at random.");
+                          "overlap, see Overlaps. A sphere listed twice is refused. Empty: place "
+                          "Number of bubbles at random.");
         prm.declare_entry("Overlaps", "smaller bubble", dealii::Patterns::Selection("smaller bubble|radical plane"),
                           "Who owns the air where two spheres overlap. 'smaller bubble': all of it "
                           "(the film between them is a cap of the smaller sphere, meeting the other "
@@ -155,6 +156,13 @@ namespace lamella
         for (const auto &sphere : spheres)
           if (mesh_size > 0.5 * sphere.radius)
             prm.fail("Mesh size", "larger than half the smallest bubble's radius");
+        // gmsh's fragments of two equal spheres have no film between them;
+        // its complaint would name its own surfaces, not the bubbles.
+        for (unsigned int i = 0; i < spheres.size(); ++i)
+          for (unsigned int j = i + 1; j < spheres.size(); ++j)
+            if (difference(i, j) <= 1e-9 * std::max(spheres[i].radius, spheres[j].radius))
+              prm.fail("Bubbles", "bubbles " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
+                                    " are the same sphere: one bubble, listed twice");
       }
 
       SurfaceMesh create() const override
@@ -331,7 +339,7 @@ namespace lamella
             std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(crossed));
             if (crossed.size() != 1)
               throw InputError("bubble cluster: gmsh's surface " + std::to_string(tag) +
-                               " does not separate two fragments of one sphere; move the bubbles apart a little");
+                               " does not separate two fragments of one sphere" + closest_pair());
             const unsigned int k = crossed[0];
             const bool         a_inside = std::binary_search(a.begin(), a.end(), k);
             const auto         owner_of = [&](unsigned int side) { return side < up.size() ? owner.at(up[side]) : 0; };
@@ -349,6 +357,16 @@ namespace lamella
                 mesh.regions.push_back(outward ? std::array<int, 2>{{inner, outer}} : std::array<int, 2>{{outer, inner}});
               }
           }
+        // Labels gmsh's slivers got wrong are found here, where the
+        // bubbles to blame are known.
+        try
+          {
+            validate_and_orient(mesh, "bubble cluster");
+          }
+        catch (const InputError &e)
+          {
+            throw InputError(e.what() + closest_pair());
+          }
         return mesh;
       }
 
@@ -356,6 +374,42 @@ namespace lamella
       std::vector<Sphere> spheres;
       double              mesh_size      = 0.005;
       bool                radical_planes = false;
+
+      /// How far spheres i and j are from coinciding: the distance of the
+      /// centres plus that of the radii (0: the same sphere).
+      double difference(unsigned int i, unsigned int j) const
+      {
+        return spheres[i].center.distance(spheres[j].center) + std::abs(spheres[i].radius - spheres[j].radius);
+      }
+
+      /// For a cluster gmsh meshed wrongly: the two bubbles whose surfaces
+      /// come closest to touching or to coinciding (slivers gmsh cannot
+      /// resolve), as advice naming the bubbles.
+      std::string closest_pair() const
+      {
+        double       closest = std::numeric_limits<double>::infinity();
+        unsigned int a = 0, b = 0;
+        for (unsigned int i = 0; i < spheres.size(); ++i)
+          for (unsigned int j = i + 1; j < spheres.size(); ++j)
+            {
+              const double d = spheres[i].center.distance(spheres[j].center), ri = spheres[i].radius,
+                           rj = spheres[j].radius;
+              const double gap = std::min(std::abs(d - (ri + rj)), std::abs(std::abs(ri - rj) - d));
+              if (gap < closest)
+                {
+                  closest = gap;
+                  a       = i;
+                  b       = j;
+                }
+            }
+        if (spheres.size() < 2)
+          return "";
+        std::ostringstream msg;
+        msg << "; bubbles " << a + 1 << " and " << b + 1 << " come closest to touching or coinciding (their "
+            << "surfaces within " << closest << " m of it, Mesh size " << mesh_size
+            << " m): move them apart or refine the Mesh size";
+        return msg.str();
+      }
 
       /// |x - c|^2 - r^2: negative inside; the smallest owns x in the power
       /// diagram, whose faces are the radical planes.

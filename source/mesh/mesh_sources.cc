@@ -146,8 +146,10 @@ namespace lamella
                         "For an .obj foam: a face-label file (the authors' format: the number "
                         "of regions, the number of faces, then one line 'a b' per face in the "
                         "OBJ's order, the face's normal pointing out of region a into b; 0 is "
-                        "the outside air). Empty: no labels (a manifold surface). gmsh files "
-                        "label their surfaces by physical surfaces named 'regions A B'.");
+                        "the outside air; bubbles numbered 1..N without gaps; no lines beyond "
+                        "the declared faces). Empty: no labels (a manifold surface). gmsh files "
+                        "label their surfaces by physical surfaces named 'regions A B' (a "
+                        "malformed one, 'regions 1', is refused).");
       prm.leave_subsection();
     }
 

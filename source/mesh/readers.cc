@@ -5,6 +5,9 @@
 
 #include <gmsh.h>
 
+#include <algorithm>
+#include <cctype>
+#include <climits>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -115,8 +118,9 @@ namespace lamella
                          collapse_whitespace(line) + "'");
       return n;
     };
-    const long n_regions = count("the number of regions");
-    const long faces     = count("the number of faces");
+    const long         n_regions   = count("the number of regions");
+    const long         faces       = count("the number of faces");
+    const unsigned int header_line = number;
     if (faces != long(n_faces))
       throw InputError(file_name + ":" + std::to_string(number) + ": labels for " + std::to_string(faces) +
                        " faces, but the mesh has " + std::to_string(n_faces));
@@ -136,23 +140,40 @@ namespace lamella
                            std::to_string(n_regions - 1));
         labels[f] = {{int(a), int(b)}};
       }
+    // A longer file is another mesh's, or the header is wrong: either way
+    // the labels would not be the faces'.
+    while (std::getline(in, line))
+      if (++number; line.find_first_not_of(" \t\r") != std::string::npos)
+        throw InputError(file_name + ":" + std::to_string(number) + ": more face labels than the " +
+                         std::to_string(faces) + " faces line " + std::to_string(header_line) +
+                         " declares (and the mesh has)");
     return labels;
   }
 
   namespace
   {
     /// "regions A B" (or just "A B"): the labels a physical surface gives.
-    bool parse_regions(const std::string &name, std::array<int, 2> &regions)
+    /// False for a name that is no label (a name of its own, "film"); a
+    /// name meant as one but malformed ("regions 1", "regions a b",
+    /// "0 0 0") throws: dropping it would label the mesh automatically.
+    bool parse_regions(const std::string &name, std::array<int, 2> &regions, const std::string &where)
     {
       std::istringstream words(name);
       std::string        first, rest;
       if (!(words >> first))
         return false;
-      if (first != "regions")
+      std::string lower = first;
+      std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+      const bool keyword = lower == "regions";
+      if (!keyword && first.find_first_not_of("+-0123456789") != std::string::npos)
+        return false;
+      if (!keyword)
         words = std::istringstream(name);
       long a = -1, b = -1;
-      if (!(words >> a >> b) || (words >> rest) || a < 0 || b < 0)
-        return false;
+      if (!(words >> a >> b) || (words >> rest) || a < 0 || b < 0 || a > INT_MAX || b > INT_MAX)
+        throw InputError(where + " '" + name +
+                         "' is no region label: expected 'regions A B', two region numbers >= 0 (0 the "
+                         "outside air), A behind and B in front of the surface");
       regions = {{int(a), int(b)}};
       return true;
     }
@@ -195,7 +216,7 @@ namespace lamella
         std::string name;
         gmsh::model::getPhysicalName(dim, tag, name);
         std::array<int, 2> regions;
-        if (!parse_regions(name, regions))
+        if (!parse_regions(name, regions, file_name + ": physical surface " + std::to_string(tag)))
           continue;
         std::vector<int> surfaces;
         gmsh::model::getEntitiesForPhysicalGroup(dim, tag, surfaces);

@@ -41,6 +41,27 @@ namespace lamella
         std::swap(mesh.regions[t][0], mesh.regions[t][1]);
     }
 
+    /// The bubbles must be numbered 1..N: per-region arrays are indexed by
+    /// label, and a label of 10^8 would make every one of them 10^8 long.
+    void check_label_numbering(const SurfaceMesh &mesh, const std::string &what)
+    {
+      std::map<int, unsigned int> first_use; // bubble label -> a triangle with it
+      for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+        for (const int r : mesh.regions[t])
+          if (r > 0)
+            first_use.emplace(r, t);
+      if (first_use.empty() || first_use.rbegin()->first == int(first_use.size()))
+        return;
+      int missing = 1;
+      while (first_use.count(missing))
+        ++missing;
+      const auto &[largest, t] = *first_use.rbegin();
+      throw InputError(what + ": region labels must be 1..N for N bubbles, without gaps (here N = " +
+                       std::to_string(first_use.size()) + "), but triangle " + std::to_string(t + 1) + " has label " +
+                       std::to_string(largest) + " and no triangle has " + std::to_string(missing) +
+                       ": renumber the regions");
+    }
+
     void check_triangles(const SurfaceMesh &mesh, const std::string &what)
     {
       if (mesh.triangles.empty())
@@ -69,6 +90,8 @@ namespace lamella
           if (mesh.labelled() && (mesh.regions[t][0] < 0 || mesh.regions[t][1] < 0))
             throw InputError(what + ": triangle " + std::to_string(t + 1) + " has a negative region label");
         }
+      if (mesh.labelled())
+        check_label_numbering(mesh, what);
       // Duplicates: the same three vertices twice (a film counted twice).
       std::vector<std::pair<std::array<unsigned int, 3>, unsigned int>> sorted(mesh.n_triangles());
       for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
@@ -228,7 +251,8 @@ namespace lamella
   void validate_and_orient(SurfaceMesh &mesh, const std::string &what)
   {
     check_triangles(mesh, what);
-    drop_unused_vertices(mesh);
+    // Unused vertices are dropped at the end: until then errors name
+    // vertices by the file's numbering.
     const EdgeIncidence edges(mesh);
     name_wires(mesh, edges);
 
@@ -246,6 +270,7 @@ namespace lamella
     if (mesh.labelled())
       {
         check_region_labels(mesh, edges, what);
+        drop_unused_vertices(mesh);
         return;
       }
 
@@ -262,6 +287,7 @@ namespace lamella
     for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
       if (closed[component[t]] && volume[component[t]] < 0)
         flip(mesh, t);
+    drop_unused_vertices(mesh);
   }
 
   std::vector<unsigned int> triangle_components(const SurfaceMesh &mesh, unsigned int &n_components)

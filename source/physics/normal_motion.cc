@@ -27,9 +27,11 @@ namespace lamella
     prm.declare_entry("Solver", "cg", Patterns::Selection("cg|amg|direct"),
                       "Linear solver of the semi-implicit step (its matrix changes every step): "
                       "'cg' (Jacobi), 'amg' (Trilinos ML) or 'direct' (UMFPACK, refactored each step). "
-                      "Tolerance and iteration cap from Linear solver.");
+                      "Tolerance and iteration cap from Linear solver (whose Method is the other stages' "
+                      "and not read here). Read only with Integrator = semi-implicit.");
     prm.declare_entry("Preconditioner reuse", "20", Patterns::Integer(1),
-                      "With Solver = amg: the multigrid hierarchy is rebuilt every this many steps "
+                      "Read only with Integrator = semi-implicit and Solver = amg: the multigrid "
+                      "hierarchy is rebuilt every this many steps "
                       "(the matrix changes slowly as the surface moves; CG still solves with the "
                       "current matrix to the tolerance). A resumed run matches the uninterrupted one "
                       "to the solver tolerance, bit for bit only with 'cg' or 'direct'.");
@@ -42,16 +44,19 @@ namespace lamella
     prm.declare_entry("Bubble volumes", "", Patterns::Anything(),
                       "Target air volumes [m^3] as 'region: volume' pairs (e.g. '1: 2e-5, 2: 1.5e-5'); "
                       "bubbles not listed keep their initial volume. Reached linearly over Volume "
-                      "change time (inflate, deflate).");
+                      "change time (inflate, deflate). A region that is no bubble of the mesh is refused.");
     prm.declare_entry("Volume change time", "1", Patterns::Double(0),
-                      "Time [s] over which the listed Bubble volumes are reached.");
+                      "Time [s] over which the listed Bubble volumes are reached; it must be longer than "
+                      "one time step (a change within one step is an impulse that throws the films at "
+                      "tens of m/s). Read only with Bubble volumes.");
     prm.declare_entry("Tangential relaxation", "0", Patterns::Double(0, 1),
                       "Fraction of the way each vertex moves per step towards the centroid of its "
                       "triangles, tangentially (along its border on a Plateau border; junctions and "
                       "wires stay): keeps triangles shaped under moderate deformation. 0: none.");
     prm.declare_entry("Minimum quality", "0.05", Patterns::Double(0, 1),
                       "The run stops when a triangle's shape quality (4 sqrt(3) area / sum of squared "
-                      "edges, 1 equilateral) falls below this (remeshing is not implemented yet).");
+                      "edges, 1 equilateral) falls below this (remeshing is not implemented yet). An input "
+                      "mesh already below it is refused at start-up.");
     prm.leave_subsection();
   }
 
@@ -68,6 +73,9 @@ namespace lamella
     volume_change_time = prm.get_double("Volume change time");
     relaxation         = prm.get_double("Tangential relaxation");
     minimum_quality    = prm.get_double("Minimum quality");
+    // What initialize() checks against the mesh and dt, blamed on its line.
+    for (const char *entry : {"Bubble volumes", "Volume change time", "Minimum quality"})
+      origin[entry] = prm.describe(entry);
     for (const auto &item : dealii::Utilities::split_string_list(prm.get("Bubble volumes"), ','))
       {
         const auto colon = item.find(':');
@@ -126,8 +134,43 @@ namespace lamella
     initial_volume = air->volumes(state.mesh);
     for (const auto &[region, volume] : requested_volume)
       if (region >= int(initial_volume.size()) || !(initial_volume[region] > 0))
-        throw InputError("Normal motion/Bubble volumes: region " + std::to_string(region) +
-                         " is no bubble of this mesh");
+        {
+          std::string bubbles;
+          for (const int b : air->bubbles())
+            bubbles += (bubbles.empty() ? "" : ", ") + std::to_string(b);
+          throw InputError(origin["Bubble volumes"] + ": region " + std::to_string(region) +
+                           " is no bubble of this mesh (" +
+                           (bubbles.empty() ? std::string("it has none") : "its bubbles: " + bubbles) + ")");
+        }
+    if (!requested_volume.empty() && !(volume_change_time > dt))
+      {
+        std::ostringstream msg;
+        msg << origin["Volume change time"] << ": the Bubble volumes would be reached within one step "
+            << "(Simulation/Time step = " << dt << " s), an impulse rather than a change over time: give "
+            << "a time of several steps";
+        throw InputError(msg.str());
+      }
+    // A mesh that starts below the quality the run stops at: it is the
+    // input's fault, not the motion's.
+    unsigned int below = 0, worst = 0;
+    for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
+      if (const double q = triangle_quality(state.mesh, t); q < minimum_quality)
+        {
+          ++below;
+          if (q < triangle_quality(state.mesh, worst))
+            worst = t;
+        }
+    if (below > 0)
+      {
+        const auto            &v = state.mesh.triangles[worst];
+        const dealii::Point<3> c((state.mesh.vertices[v[0]] + state.mesh.vertices[v[1]] + state.mesh.vertices[v[2]]) / 3.);
+        std::ostringstream     msg;
+        msg << origin["Minimum quality"] << ": the input mesh is below it before anything moved: " << below << " of "
+            << state.mesh.n_triangles() << " triangles, the worst triangle " << worst + 1 << " at (" << c[0] << ", "
+            << c[1] << ", " << c[2] << ") with shape quality " << triangle_quality(state.mesh, worst)
+            << " (remeshing is not implemented yet): give a more regular mesh, or a lower Minimum quality";
+        throw InputError(msg.str());
+      }
     state.air_volume_target = target_volumes(state.time);
     if (state.normal_velocity.size() != state.mesh.n_vertices())
       state.normal_velocity.assign(state.mesh.n_vertices(), Tangent());

@@ -13,7 +13,7 @@ namespace lamella
     std::ostringstream msg;
     msg << "Simulation/Time step = " << dt << " s exceeds the stability limit " << limit
         << " s of " << method << " on this mesh; " << remedy;
-    throw InputError(msg.str());
+    throw UnstableTimeStep(msg.str());
   }
 
   std::string stability_note(double dt, double limit, const std::string &method)

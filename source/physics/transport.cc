@@ -5,6 +5,8 @@
 #include <lamella/physics/film_forces.h>
 #include <lamella/physics/stage.h>
 
+#include <sstream>
+
 namespace lamella
 {
   /// The "transport" stage: the film is carried by a prescribed velocity
@@ -76,8 +78,10 @@ namespace lamella
     unsigned int                               geometry_seen = 0;
   };
 
-  /// The "evaporation" stage: h -= e dt at a constant rate (section 3.6),
-  /// never below zero.
+  /// The "evaporation" stage: h -= e dt at a constant rate (section 3.6).
+  /// A step that thins the film to zero at a vertex stops the run
+  /// (FilmEvaporated): the model has no holes, and a film of no mass can
+  /// neither flow nor move.
   class Evaporation : public Stage
   {
   public:
@@ -85,7 +89,9 @@ namespace lamella
     {
       prm.enter_subsection("Evaporation");
       prm.declare_entry("Rate", "0", dealii::Patterns::Double(0),
-                        "Thinning rate [nm/s].");
+                        "Thinning rate [nm/s]. The step that thins the film to zero at any "
+                        "vertex ends the run (exit code 4, status 'film evaporated'): the "
+                        "model has no holes or rupture.");
       prm.leave_subsection();
     }
 
@@ -99,8 +105,22 @@ namespace lamella
 
     void advance(FilmState &state, double dt) override
     {
-      for (auto &h : state.thickness)
-        h = std::max(0., h - rate * dt);
+      unsigned int gone = 0, first = 0;
+      for (unsigned int i = 0; i < state.thickness.size(); ++i)
+        {
+          double &h = state.thickness[i];
+          h         = std::max(0., h - rate * dt);
+          if (h <= 0 && gone++ == 0)
+            first = i;
+        }
+      if (gone == 0)
+        return;
+      const auto        &x = state.mesh.vertices[first];
+      std::ostringstream msg;
+      msg << "the film evaporated: thickness 0 at " << gone << " of " << state.thickness.size()
+          << " vertices (the first: vertex " << first << ", (" << x[0] << ", " << x[1] << ", " << x[2]
+          << ")); the model has no holes or rupture, so the run ends here";
+      throw FilmEvaporated(msg.str());
     }
 
   private:

@@ -28,7 +28,13 @@ namespace lamella
   /// - an entry set (to other than its default) in the subsection of a
   ///   stage, flow scheme or mesh source the scene does not select, or in
   ///   a shared subsection only unlisted stages read (Advection,
-  ///   Physics/Surface tension, Physics/Gravity): it would have no effect.
+  ///   Physics/Surface tension, Physics/Gravity, Linear solver; Linear
+  ///   solver/Method, which the normal motion does not read): it would have
+  ///   no effect;
+  /// - an entry a listed stage reads only with some of its settings
+  ///   (Normal motion/Solver with the semi-implicit integrator, Preconditioner
+  ///   reuse also only with Solver = amg, Volume change time only with
+  ///   Bubble volumes), set while they do not hold.
   /// @p declare declares every entry (Simulation::declare_parameters), for
   /// the defaults.
   void require_consistent_scene(Parameters &prm, const std::vector<std::string> &stages,

@@ -22,7 +22,8 @@ namespace lamella
   /// killed run leaves one too).
   struct RunSummary
   {
-    /// "completed", "numerical breakdown", "interrupted", "output failed"
+    /// "completed", "numerical breakdown", "film evaporated", "interrupted",
+    /// "output failed"
     std::string                   status = "completed";
     std::string                   diagnosis;
     unsigned int                  steps = 0;
@@ -61,7 +62,10 @@ namespace lamella
 
     /// Runs to the end time. A numerical blow-up ends the run with status
     /// "numerical breakdown" (summary.json says where) and NumericalBreakdown
-    /// is thrown after the summary is written; SIGINT/SIGTERM end it after
+    /// is thrown after the summary is written; a film evaporated to zero
+    /// thickness somewhere ends it so too, with status "film evaporated"
+    /// and FilmEvaporated (the state before that step is the final one);
+    /// SIGINT/SIGTERM end it after
     /// the current step with a checkpoint (if configured) and RunInterrupted;
     /// a file that cannot be written ends it with OutputError.
     RunSummary run();

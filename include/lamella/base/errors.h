@@ -23,6 +23,15 @@ namespace lamella
     using std::runtime_error::runtime_error;
   };
 
+  /// Evaporation thinned the film to zero somewhere: the model has no
+  /// holes or rupture, so the run stops there (not a numerical failure);
+  /// exit code 4.
+  class FilmEvaporated : public std::runtime_error
+  {
+  public:
+    using std::runtime_error::runtime_error;
+  };
+
   /// A file of the run's output could not be written (full disk, no
   /// permission, a folder removed): one line naming the file and the
   /// system's reason; exit code 1. What was complete before stays intact.

@@ -67,13 +67,15 @@ namespace lamella
   /// numbered from 1 as in the mesh file.
   std::string edge_name(unsigned int a, unsigned int b);
 
-  /// Checks indices, finiteness, degenerate and duplicate triangles, drops
-  /// unused vertices, names unnamed boundary edges (wires) and orients the
-  /// mesh. Unlabelled: each connected component consistently, closed ones
-  /// with outward normals; a non-manifold edge is an error that says how to
-  /// supply labels. Labelled (a foam): each film (manifold patch)
-  /// consistently, swapping a flipped triangle's labels with it, then the
-  /// labels are checked against the geometry (mesh/region_labels.h).
+  /// Checks indices, finiteness, degenerate and duplicate triangles, names
+  /// unnamed boundary edges (wires), orients the mesh, and at the end drops
+  /// unused vertices (so errors name vertices as the mesh came, e.g. an
+  /// OBJ's own numbers). Unlabelled: each connected component
+  /// consistently, closed ones with outward normals; a non-manifold edge is
+  /// an error that says how to supply labels. Labelled (a foam): the
+  /// bubbles numbered 1..N without gaps, each film (manifold patch)
+  /// oriented consistently, swapping a flipped triangle's labels with it,
+  /// then the labels are checked against the geometry (mesh/region_labels.h).
   /// @p what names the source in error messages.
   void validate_and_orient(SurfaceMesh &mesh, const std::string &what);
 

@@ -63,6 +63,8 @@ namespace lamella
     double                         damping = 0, volume_change_time = 1, relaxation = 0, minimum_quality = 0.05;
     bool                           check_stability = true, weight = true;
     std::map<int, double>          requested_volume;
+    /// Parameters::describe() of the entries initialize() checks.
+    std::map<std::string, std::string> origin;
     std::vector<double>            initial_volume;
     LinearSolverSettings           solver_settings;
     double                         limit = 0;

@@ -2,6 +2,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <lamella/base/errors.h>
 #include <lamella/base/parameters.h>
 #include <lamella/base/registry.h>
 #include <lamella/physics/film_state.h>
@@ -57,8 +58,17 @@ namespace lamella
     std::chrono::steady_clock::time_point start;
   };
 
-  /// Start-up check of an explicit method: throws InputError naming the
-  /// time step when dt exceeds @p limit, suggesting @p remedy.
+  /// A time step above an explicit method's stability limit, found at
+  /// start-up: the application puts Simulation/Time step's file:line in
+  /// front (other InputErrors of Stage::initialize name their own entry).
+  class UnstableTimeStep : public InputError
+  {
+  public:
+    using InputError::InputError;
+  };
+
+  /// Start-up check of an explicit method: throws UnstableTimeStep naming
+  /// the time step when dt exceeds @p limit, suggesting @p remedy.
   void require_stable_step(double dt, double limit, const std::string &method,
                            const std::string &remedy);
 
