@@ -298,14 +298,15 @@ subsection Normal motion
   set Volume change time = 0
 end"
 expect_error "a volume change within one step refused" 1 \
-  "nm_impulse.prm:19: Normal motion/Volume change time = '0': the Bubble volumes would be reached within one step" \
+  "error: $work/nm_impulse.prm:19: Normal motion/Volume change time = '0': the Bubble volumes would be reached within one step" \
   "$work/nm_impulse.prm"
 scene "$work/nm_region.prm" "$bubble
 subsection Normal motion
   set Bubble volumes = 5: 1e-5
 end"
+# (It was blamed on the line of Simulation/Time step.)
 expect_error "Bubble volumes of no bubble blamed on its own line" 1 \
-  "nm_region.prm:18: Normal motion/Bubble volumes = '5: 1e-5': region 5 is no bubble of this mesh (its bubbles: 1)" \
+  "error: $work/nm_region.prm:18: Normal motion/Bubble volumes = '5: 1e-5': region 5 is no bubble of this mesh (its bubbles: 1)" \
   "$work/nm_region.prm"
 scene "$work/nm_quality.prm" "subsection Simulation
   set Stages = normal motion
@@ -316,7 +317,7 @@ subsection Mesh
   end
 end"
 expect_error "an input mesh below Minimum quality refused at start-up" 1 \
-  "nm_quality.prm (default value): Normal motion/Minimum quality = '0.05': the input mesh is below it before anything moved: 200 of 200 triangles" \
+  "error: $work/nm_quality.prm (default value): Normal motion/Minimum quality = '0.05': the input mesh is below it before anything moved: 200 of 200 triangles" \
   "$work/nm_quality.prm"
 scene "$work/twins.prm" "subsection Mesh
   set Source = bubble cluster

@@ -192,9 +192,7 @@ namespace lamella
                                " twice per step ('film flow' includes it): list one of them");
     }
 
-    // Who reads each subsection: the selectable modules' own ones, and the
-    // shared ones only some stages read.
-    // An entry a selected stage reads may still act only with one of its
+    // An entry a selected stage reads may still act only with some of its
     // stage's settings: Normal motion/Solver only for the semi-implicit
     // integrator.
     struct Setting
@@ -210,6 +208,8 @@ namespace lamella
       std::vector<Setting>     needs = {};       ///< and all of these hold
       std::string              note  = {};       ///< appended to the refusal
     };
+    // Who reads each subsection: the selectable modules' own ones, and the
+    // shared ones only some stages read.
     std::map<std::string, Owner> owner;
     for (const auto &e : Registry<FlowScheme>::entries())
       for (const auto &s : subsections_of(e.declare_parameters))

@@ -47,8 +47,8 @@ namespace lamella
                       "change time (inflate, deflate). A region that is no bubble of the mesh is refused.");
     prm.declare_entry("Volume change time", "1", Patterns::Double(0),
                       "Time [s] over which the listed Bubble volumes are reached; it must be longer than "
-                      "one time step (a change within one step is an impulse that throws the films at "
-                      "tens of m/s). Read only with Bubble volumes.");
+                      "one time step (a change within one step is an impulse: the whole change in the "
+                      "first step). Read only with Bubble volumes.");
     prm.declare_entry("Tangential relaxation", "0", Patterns::Double(0, 1),
                       "Fraction of the way each vertex moves per step towards the centroid of its "
                       "triangles, tangentially (along its border on a Plateau border; junctions and "

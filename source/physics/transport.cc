@@ -105,6 +105,8 @@ namespace lamella
 
     void advance(FilmState &state, double dt) override
     {
+      if (!(rate > 0))
+        return;
       unsigned int gone = 0, first = 0;
       for (unsigned int i = 0; i < state.thickness.size(); ++i)
         {
