@@ -14,6 +14,7 @@
 
 #include <deal.II/base/function_parser.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -21,6 +22,8 @@
 #include <iterator>
 #include <sstream>
 #include <tuple>
+
+#include <unistd.h>
 
 using namespace lamella;
 using namespace lamella::testing;
@@ -232,6 +235,104 @@ namespace
       }
   }
 
+  /// The stability function of one step of each time integration for the
+  /// drag mode u' = -gamma u, z = -gamma dt: backward Euler 1/(1 - z),
+  /// trapezoidal (1 + z/2)/(1 - z/2), and TR-BDF2 with first stage g: the
+  /// trapezoidal rule over g dt, then y+ = (y1 - (1-g)^2 y)/(g(2-g)) + w z y+,
+  /// w = (1-g)/(2-g).
+  double drag_step(const std::string &integration, double z, double g = 2 - std::sqrt(2.))
+  {
+    if (integration == "backward euler")
+      return 1 / (1 - z);
+    if (integration == "trapezoidal")
+      return (1 + z / 2) / (1 - z / 2);
+    const double y1 = (1 + g * z / 2) / (1 - g * z / 2), w = (1 - g) / (2 - g);
+    return (y1 - (1 - g) * (1 - g)) / (g * (2 - g)) / (1 - w * z);
+  }
+
+  /// TR-BDF2's constant g = 2 - sqrt 2 (issue 16): it fixes the method's
+  /// error constant and its damping of stiff modes, which a drag mode shows
+  /// alone. On a prism tube (a closed polygon of flat facets, open at both
+  /// ends) the azimuthal flow of uniform speed has zero weak divergence to
+  /// round-off (unfolded about the tube's edges it is one uniform field,
+  /// parallel to the wires), so with a uniform film and no gravity h stays
+  /// uniform and one step multiplies u by the stability function R(z) of
+  /// the drag, z = -gamma dt. Measured against R for each integration at
+  /// z = -0.1 (the error constant (R - e^z)/z^3) and z = -3, -50 (stiff:
+  /// R ~ K/z with K = (1 + (1-g)^2)/(g(1-g)) for TR-BDF2 as z -> -inf), to
+  /// 1e-10. The constant is where both are smallest, so they move little
+  /// near it, but far more than 1e-10: g = 1/2 is 3 % off in the error
+  /// constant and in R(-50), g = 1 - 1/sqrt 2 (SDIRK's) 44 % in R(-50).
+  void tr_bdf2_constant()
+  {
+    const std::string dir = (std::filesystem::temp_directory_path() /
+                             ("lamella-drag-" + std::to_string(::getpid()))).string();
+    std::filesystem::create_directories(dir);
+    {
+      // 12 facets of a 2 cm tube, 4 cm high, 4 rows.
+      std::ofstream obj(dir + "/tube.obj");
+      obj.precision(17); // flat facets: no rounding of the vertices
+      const unsigned int sides = 12, rows = 4;
+      for (unsigned int j = 0; j <= rows; ++j)
+        for (unsigned int i = 0; i < sides; ++i)
+          obj << "v " << 0.02 * std::cos(2 * M_PI * i / sides) << " " << 0.02 * std::sin(2 * M_PI * i / sides) << " "
+              << 0.04 * j / rows << "\n";
+      for (unsigned int j = 0; j < rows; ++j)
+        for (unsigned int i = 0; i < sides; ++i)
+          {
+            const unsigned int a = j * sides + i + 1, b = j * sides + (i + 1) % sides + 1;
+            obj << "f " << a << " " << b << " " << b + sides << "\nf " << a << " " << b + sides << " " << a + sides
+                << "\n";
+          }
+    }
+    const double dt = 0.01, g_exact = 2 - std::sqrt(2.);
+    for (const std::string integration : {"backward euler", "trapezoidal", "tr-bdf2"})
+      for (const double z : {-0.1, -3., -50.})
+        {
+          Simulation sim(newton, quiet({"Mesh/Source=file", "Mesh/File/File name=" + dir + "/tube.obj",
+                                        "Physics/Gravity=0, 0, 0", "Advection/Method=none",
+                                        "Initial conditions/Thickness=500", "Initial conditions/Velocity=-y; x; 0",
+                                        "Analytic solution/Thickness=", "Film flow/Damping rate=" + number(-z / dt),
+                                        "Coupled scheme/Time integration=" + integration,
+                                        "Simulation/Time step=" + number(dt), "Simulation/End time=" + number(dt)}));
+          const std::vector<Tangent> u0 = sim.state().velocity;
+          sim.run();
+          // Per triangle: u+ along u0, |u+| / |u0|; the worst departure
+          // from R over the triangles, and from a uniform film.
+          const double exact = drag_step(integration, z);
+          double       worst = 0, ratio = 0;
+          for (unsigned int t = 0; t < u0.size(); ++t)
+            {
+              ratio = sim.state().velocity[t] * u0[t] / u0[t].norm_square();
+              worst = std::max({worst, std::abs(ratio / exact - 1),
+                                (sim.state().velocity[t] - ratio * u0[t]).norm() / u0[t].norm()});
+            }
+          const double h_range = sim.state().thickness.linfty_norm() - *std::min_element(sim.state().thickness.begin(),
+                                                                                            sim.state().thickness.end());
+          std::string label = integration + ", z = " + text(z) + ": one step multiplies u by R(z) = " + text(exact);
+          if (integration == "tr-bdf2")
+            label += " (g = 1/2 would give " + text(drag_step(integration, z, 0.5)) + ", g = 1 - 1/sqrt 2 " +
+                     text(drag_step(integration, z, 1 - 1 / std::sqrt(2.))) + ")";
+          check(label, worst < 1e-10 && h_range < 1e-12 * 500e-9, worst, "< 1e-10 (relative; h uniform to 1e-12)");
+          if (integration == "tr-bdf2" && z == -0.1)
+            {
+              const double e = std::exp(z), measured = (ratio - e) / (z * z * z), expected = (exact - e) / (z * z * z);
+              std::cout << "  tr-bdf2 error constant (R - e^z)/z^3 at z = -0.1: " << measured << " (g = 2 - sqrt 2: "
+                        << expected << "; g = 1/2: " << (drag_step(integration, z, 0.5) - e) / (z * z * z)
+                        << "; trapezoidal: " << (drag_step("trapezoidal", z) - e) / (z * z * z) << ")\n";
+              check("tr-bdf2: error constant of g = 2 - sqrt 2", std::abs(measured / expected - 1) < 1e-6, measured,
+                    text(expected) + " +- 1e-6 (relative)");
+            }
+          if (integration == "tr-bdf2" && z == -50.)
+            {
+              const double K = (1 + (1 - g_exact) * (1 - g_exact)) / (g_exact * (1 - g_exact));
+              std::cout << "  tr-bdf2 stiff damping: R(-50) * (-50) = " << ratio * z << " (K = " << K
+                        << " as z -> -inf; backward euler 1)\n";
+            }
+        }
+    std::filesystem::remove_all(dir);
+  }
+
   /// Issue 9 item 3: the upwind (positivity-preserving) thickness flux.
   /// Far beyond the centred flux's limit (~0.04 s under gravity, Mach ~1.4)
   /// the thickness stays >= 0 with the mass per component conserved; a
@@ -247,6 +348,10 @@ namespace
       unsigned int n_components = 0;
       const auto   component    = vertex_components(sim.state().mesh, n_components);
       const auto   before       = component_masses(sim.state(), component, n_components);
+      // The upwind solve's round-off is put back by scaling: asserted is
+      // that it is round-off, before it is applied.
+      double fixup = 0;
+      sim.observe_steps([&fixup](const FilmState &f) { fixup = std::max(fixup, f.report.mass_fixup); });
       const RunSummary s        = sim.run();
       const auto   after        = component_masses(sim.state(), component, n_components);
       double       drift        = 0;
@@ -255,6 +360,9 @@ namespace
       double lowest = sim.state().thickness[0];
       for (const double h : sim.state().thickness)
         lowest = std::min(lowest, h);
+      check(std::string(flux_upwind ? "upwind" : "centred") + ", " + scene.substr(scene.rfind('/') + 1) + " (" +
+              std::to_string(s.steps) + " steps): largest mass put-back of a step",
+            fixup < 1e-11, fixup, "< 1e-11 (round-off of a direct solve whose matrix has c^2 dt^2 / cell^2 ~ 1e4)");
       return std::make_tuple(s, drift, lowest);
     };
     // The Newton scene (gmsh frame, semi-Lagrangian advection) stirred, at
@@ -322,33 +430,76 @@ namespace
         }
   }
 
+  /// Film mass over 1000 steps of the Newton scene (gmsh mesh,
+  /// semi-Lagrangian advection). The coupled scheme conserves mass by its
+  /// form (1^T K = 0, 1^T D = 0, TR-BDF2's combination sums to one) and
+  /// puts back what round-off leaves every step, so the drift after the
+  /// put-back proves nothing. Asserted instead: the put-back itself, before
+  /// it is applied (the largest StepReport::mass_fixup over the steps), is
+  /// round-off; and with it off (Coupled scheme/Mass put-back = false) the
+  /// mass still holds, for every time integration and the upwind flux. The
+  /// split scheme's correction is no round-off (semi-Lagrangian h is not
+  /// conservative): its size per step is bounded, and without it the mass
+  /// drifts.
   void mass()
   {
-    // 1000 steps of the Newton scene (gmsh mesh, semi-Lagrangian advection).
     const auto run = [](const std::vector<std::string> &o) {
       Simulation sim(newton, quiet(o));
-      return sim.run().final.mass_drift;
+      return run_watching_mass(sim);
     };
-    const double coupled = run({"Simulation/Time step=0.001", "Simulation/End time=1"});
-    check("coupled: relative mass drift over 1000 steps", coupled < 1e-12, coupled, "< 1e-12");
-    const double bfecc = run({"Simulation/Time step=0.001", "Simulation/End time=1", "Advection/Method=bfecc"});
-    check("coupled + BFECC: relative mass drift over 1000 steps", bfecc < 1e-12, bfecc, "< 1e-12");
+    const std::vector<std::string> coupled_steps = {"Simulation/Time step=0.001", "Simulation/End time=1"};
+    std::ofstream csv(results_file("mass_drift.csv"));
+    csv << "case,relative_drift_1000_steps,largest_fixup_per_step\n";
+    const auto record = [&](const std::string &name, const MassRecord &m) {
+      std::string key = name; // a CSV cell: words joined by '_'
+      for (char &c : key)
+        c = (c == ' ' || c == ',' || c == '-') ? '_' : c;
+      key.erase(std::unique(key.begin(), key.end(), [](char a, char b) { return a == '_' && b == '_'; }), key.end());
+      csv << key << "," << m.drift << "," << m.fixup << "\n";
+      check(name + ": 1000 steps", m.steps == 1000, m.steps, "1000");
+    };
+    for (const std::string advection : {"semi-lagrangian", "bfecc"})
+      {
+        auto o = coupled_steps;
+        o.push_back("Advection/Method=" + advection);
+        const MassRecord m = run(o);
+        record("coupled_" + advection, m);
+        check("coupled + " + advection + ": largest mass put-back of a step, before it is applied", m.fixup < 1e-13,
+              m.fixup, "< 1e-13 (round-off)");
+        check("coupled + " + advection + ": relative mass drift over 1000 steps", m.drift < 1e-12, m.drift, "< 1e-12");
+      }
+    for (const std::string option : {"Coupled scheme/Time integration=backward euler",
+                                     "Coupled scheme/Time integration=trapezoidal",
+                                     "Coupled scheme/Time integration=tr-bdf2", "Coupled scheme/Thickness flux=upwind"})
+      {
+        auto o = coupled_steps;
+        o.insert(o.end(), {option, "Coupled scheme/Mass put-back=false"});
+        const MassRecord  m    = run(o);
+        const std::string name = option.substr(option.find('=') + 1) + ", no put-back";
+        record(name, m);
+        // (Measured even when not applied.)
+        check(name + ": largest mass correction a step would need", m.fixup < 1e-13, m.fixup, "< 1e-13 (round-off)");
+        check(name + ": relative mass drift over 1000 steps", m.drift < 1e-12, m.drift, "< 1e-12");
+      }
     const std::vector<std::string> split = {"Film flow/Scheme=split", "Simulation/Time step=0.0002",
                                             "Physics/Gravity=0, 0, 0",
                                             "Simulation/End time=0.2",
                                             "Initial conditions/Thickness=500+200*sin(31.4*x)*sin(31.4*z)",
                                             "Initial conditions/Velocity=0.05*sin(31.4*z); 0; 0.05*sin(31.4*x)"};
-    const double corrected = run(split);
-    check("split + correction: relative mass drift over 1000 steps", corrected < 1e-12, corrected, "< 1e-12");
+    const MassRecord corrected = run(split);
+    record("split_corrected", corrected);
+    check("split + correction: relative mass drift over 1000 steps", corrected.drift < 1e-12, corrected.drift,
+          "< 1e-12");
     auto uncorrected_run = split;
     uncorrected_run.push_back("Split scheme/Mass correction=false");
-    const double uncorrected = run(uncorrected_run);
-    std::cout << "  split without correction: relative mass drift over 1000 steps " << uncorrected << "\n";
-    check("split without correction drifts (semi-Lagrangian h is not conservative)", uncorrected > 1e-10,
-          uncorrected, "> 1e-10 (reported)");
-    std::ofstream(results_file("mass_drift.csv")) << "case,relative_drift_1000_steps\ncoupled," << coupled
-                                                  << "\ncoupled_bfecc," << bfecc << "\nsplit_corrected,"
-                                                  << corrected << "\nsplit_uncorrected," << uncorrected << "\n";
+    const MassRecord uncorrected = run(uncorrected_run);
+    record("split_uncorrected", uncorrected);
+    std::cout << "  split: largest correction of a step " << corrected.fixup
+              << "; without it, relative mass drift over 1000 steps " << uncorrected.drift << "\n";
+    check("split: the correction of a step is small (the advection's mass error)", corrected.fixup < 1e-3,
+          corrected.fixup, "< 1e-3");
+    check("split without correction drifts (semi-Lagrangian h is not conservative)", uncorrected.drift > 1e-10,
+          uncorrected.drift, "> 1e-10 (reported)");
   }
 
   /// Largest dt (up to a cap) for which 200 steps of the draining case stay
@@ -894,14 +1045,16 @@ namespace
           unsigned int  n_components = 0;
           const auto    component    = vertex_components(sim.state().mesh, n_components);
           const auto    before       = component_masses(sim.state(), component, n_components);
-          sim.run();
+          const MassRecord m         = run_watching_mass(sim);
           const auto after = component_masses(sim.state(), component, n_components);
           double     drift = 0;
           for (unsigned int c = 0; c < n_components; ++c)
             drift = std::max(drift, std::abs(after[c] - before[c]) / before[c]);
-          check(form + ": relative mass drift per component, " + name + " (" + std::to_string(n_components) +
-                  " component(s), " + std::to_string(int(std::round(end / 0.001))) + " steps)",
-                drift < 1e-12, drift, "< 1e-12");
+          const std::string run = std::string(name) + " (" + std::to_string(n_components) + " component(s), " +
+                                  std::to_string(int(std::round(end / 0.001))) + " steps)";
+          // The drift is after the scheme's put-back: that it is round-off is the point.
+          check(form + ": largest mass put-back of a step, " + run, m.fixup < 1e-13, m.fixup, "< 1e-13 (round-off)");
+          check(form + ": relative mass drift per component, " + run, drift < 1e-12, drift, "< 1e-12");
         }
   }
 } // namespace
@@ -924,5 +1077,6 @@ int main(int argc, char **argv)
                     {"spurious_velocity", spurious_velocity},
                     {"pressure_form_mass", pressure_form_mass},
                     {"second_order_time", second_order_time},
+                    {"tr_bdf2_constant", tr_bdf2_constant},
                     {"positivity", positivity}});
 }

@@ -11,7 +11,10 @@
 #include <lamella/app/simulation.h>
 #include <lamella/base/errors.h>
 #include <lamella/mesh/region_labels.h>
+#include <lamella/fem/linear_solver.h>
+#include <lamella/mesh/generators.h>
 #include <lamella/physics/normal_motion.h>
+#include <lamella/physics/surface_motion.h>
 
 #include "test_support.h"
 
@@ -19,6 +22,8 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <map>
+#include <random>
 #include <set>
 
 using namespace lamella;
@@ -165,6 +170,14 @@ namespace
     const std::string P = l == 2 ? "(1.5*(z/sqrt(x^2+y^2+z^2))^2-0.5)"
                                  : "(2.5*(z/sqrt(x^2+y^2+z^2))^3-1.5*(z/sqrt(x^2+y^2+z^2)))";
     const std::string displacement = "1e-3*" + P + "*x; 1e-3*" + P + "*y; 1e-3*" + P + "*z";
+    // The liquid lies uniformly on the underlying sphere (500 nm per its
+    // area), as the linear theory assumes: on the displaced shape, whose
+    // area element is (1 + eps P)^2 that of the sphere to O(eps^2), h is
+    // 500 / (1 + eps P)^2. (500 nm on the displaced shape instead puts
+    // liquid 500 (1 + 2 eps P) nm on the sphere, which shifts omega_l by
+    // -eps int P^3 / int P^2 at first order: -(2/7) eps for l = 2, zero for
+    // l = 3, the level at which l = 2 used to stop converging.)
+    const std::string thickness = "500/(1+1e-3*" + P + ")^2";
     const double R = 0.02, h = 500e-9, sigma = 0.025, rho = 1000;
     Oscillation o;
     o.theory = std::sqrt(2 * sigma * (l - 1.) * (l + 2.) / (rho * h * R * R));
@@ -172,7 +185,8 @@ namespace
     {
       Simulation probe(source_dir + "/prm/oscillating_bubble.prm",
                        quiet({"Mesh/Icosphere/Refinement level=" + std::to_string(level),
-                              "Mesh/Displacement=" + displacement, "Images/Interval=0"}));
+                              "Mesh/Displacement=" + displacement, "Initial conditions/Thickness=" + thickness,
+                              "Images/Interval=0"}));
       o.limit = NormalMotion::explicit_stability_limit(probe.state());
     }
     const double period = 2 * M_PI / o.theory;
@@ -180,7 +194,8 @@ namespace
     const unsigned int steps = std::ceil(periods * period / o.dt);
     Simulation sim(source_dir + "/prm/oscillating_bubble.prm",
                    quiet({"Mesh/Icosphere/Refinement level=" + std::to_string(level),
-                          "Mesh/Displacement=" + displacement, "Normal motion/Integrator=" + integrator,
+                          "Mesh/Displacement=" + displacement, "Initial conditions/Thickness=" + thickness,
+                          "Normal motion/Integrator=" + integrator,
                           "Normal motion/Check stability limit=false", "Simulation/Time step=" + number(o.dt),
                           "Simulation/End time=" + number(steps * o.dt), "Images/Interval=0"}));
     o.vertices = sim.state().mesh.n_vertices();
@@ -229,13 +244,12 @@ namespace
                                            " rad/s, mesh (icosphere edge / 2^level), dt = limit / 4, 5 periods",
                                          "motion_oscillation_l" + std::to_string(l) + "_mesh.csv", "edge_parts", f,
                                          error, {{"omega_rad_s", omega}, {"vertices", verts}}, "relative_error");
-        // l = 3 converges at second order; l = 2 at second order on the
-        // coarse pair, then slower (doc/motion.md): asserted is what holds.
-        if (l == 3)
-          check("l = 3: frequency second order in the mesh (finest pair)", p.back() > 1.7, p.back(), "> 1.7");
-        else
-          check("l = 2: frequency error falls with every refinement", p[1] > 1 && p[2] > 0.5,
-                std::min(p[1], p[2]), "orders > 1 then > 0.5");
+        // Both converge at second order once the start holds the liquid
+        // the theory assumes (oscillate()); with 500 nm on the displaced
+        // shape l = 2 levelled off at the first-order shift (orders 1.40,
+        // 0.75).
+        check("l = " + std::to_string(l) + ": frequency second order in the mesh (both pairs)",
+              std::min(p[1], p[2]) > 1.7, std::min(p[1], p[2]), "> 1.7");
         check("l = " + std::to_string(l) + ": frequency within 0.05 % of the theory on the finest mesh",
               error.back() < 5e-4, error.back(), "< 5e-4");
       }
@@ -361,29 +375,67 @@ namespace
           estimates[4] / estimates[3], "4");
   }
 
+  /// Air volume of every region from the mesh alone, by the divergence
+  /// theorem with the field (0, 0, z): V_r = sum of |T| n_z z_T over the
+  /// films around r, n = (x1 - x0) x (x2 - x0) / 2|T| pointing out of
+  /// regions[t][0] (exact on flat triangles; the code sums tetrahedra).
+  std::vector<double> enclosed_volumes(const SurfaceMesh &mesh)
+  {
+    int n = 0;
+    for (const auto &r : mesh.regions)
+      n = std::max({n, r[0] + 1, r[1] + 1});
+    std::vector<double> volume(n, 0.);
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      {
+        const auto &v = mesh.triangles[t];
+        const auto &x = mesh.vertices;
+        const auto  r = mesh.regions[t];
+        if (r[0] == r[1])
+          continue;
+        const double flux = 0.5 * dealii::cross_product_3d(x[v[1]] - x[v[0]], x[v[2]] - x[v[0]])[2] *
+                            (x[v[0]][2] + x[v[1]][2] + x[v[2]][2]) / 3;
+        if (r[0] >= 0)
+          volume[r[0]] += flux;
+        if (r[1] >= 0)
+          volume[r[1]] -= flux;
+      }
+    return volume;
+  }
+
   /// Air volume and film mass while surfaces move: 1000 steps of each
   /// moving scene (meshes coarsened where the scene's is fine), every step
-  /// checked: relative air-volume drift <= 1e-10, film mass <= 1e-12.
+  /// checked. The air volume of each bubble against its volume at the
+  /// start, both computed here from the mesh (not against the code's
+  /// target, which a correction that followed the volume would match), on
+  /// the scenes with bubbles (the others have none to keep): relative drift
+  /// <= 1e-12. Film mass <= 1e-12, and where the film flows the coupled
+  /// scheme's mass put-back is no more than its CG solve's residual.
   void volume_and_mass()
   {
     struct Case
     {
       std::string scene;
       std::vector<std::string> o;
+      unsigned int bubbles;
+      bool         flow = false;
     };
     const std::vector<Case> cases = {
-      {"oscillating_bubble", {"Simulation/End time=0.01"}},
-      {"deforming_sphere", {"Mesh/Icosphere/Refinement level=4", "Simulation/End time=2", "Linear solver/Method=cg"}},
-      {"catenoid", {"Simulation/End time=2"}},
-      {"cube_frame", {"Simulation/End time=2"}},
-      {"double_bubble_relax", {"Simulation/End time=2"}}};
+      {"oscillating_bubble", {"Simulation/End time=0.01"}, 1},
+      {"deforming_sphere", {"Mesh/Icosphere/Refinement level=4", "Simulation/End time=2", "Linear solver/Method=cg"}, 1, true},
+      {"catenoid", {"Simulation/End time=2"}, 0},
+      {"cube_frame", {"Simulation/End time=2"}, 0},
+      {"double_bubble_relax", {"Simulation/End time=2"}, 2}};
     for (const auto &c : cases)
       {
         auto o = c.o;
         o.push_back("Images/Interval=0");
         Simulation sim(source_dir + "/prm/" + c.scene + ".prm", quiet(o));
-        const auto   V0 = region_volumes(sim.state().mesh);
-        double       volume = 0, mass = 0, m0 = 0;
+        const auto   V0 = enclosed_volumes(sim.state().mesh);
+        std::vector<unsigned int> bubbles;
+        for (unsigned int r = 1; r < V0.size(); ++r)
+          if (V0[r] > 0)
+            bubbles.push_back(r);
+        double       volume = 0, mass = 0, m0 = 0, fixup = 0;
         const auto   film_mass = [](const FilmState &s) {
           double m = 0;
           for (unsigned int i = 0; i < s.mesh.n_vertices(); ++i)
@@ -397,10 +449,11 @@ namespace
           if (steps >= 1000)
             return;
           ++steps;
-          const auto V = region_volumes(s.mesh);
-          for (unsigned int r = 1; r < V.size(); ++r)
-            volume = std::max(volume, std::abs(V[r] - s.air_volume_target[r]) / V0[r]);
-          mass = std::max(mass, std::abs(film_mass(s) - m0) / m0);
+          const auto V = enclosed_volumes(s.mesh);
+          for (const unsigned int r : bubbles)
+            volume = std::max(volume, std::abs(V[r] - V0[r]) / V0[r]);
+          mass  = std::max(mass, std::abs(film_mass(s) - m0) / m0);
+          fixup = std::max(fixup, s.report.mass_fixup);
         });
         try
           {
@@ -410,10 +463,15 @@ namespace
           {
             stop = std::string(" (stopped: ") + e.what() + ")";
           }
-        const bool bubbles = V0.size() > 1;
-        check(c.scene + ": " + std::to_string(steps) + " steps, air volume drift" + (bubbles ? "" : " (no bubble)"),
-              steps >= 1000 && volume <= 1e-10, volume, "<= 1e-10" + stop);
+        check(c.scene + ": " + std::to_string(steps) + " steps, bubbles", steps >= 1000 && bubbles.size() == c.bubbles,
+              bubbles.size(), std::to_string(c.bubbles) + stop);
+        if (c.bubbles > 0)
+          check(c.scene + ": air volume drift from the start (worst bubble)", volume <= 1e-12, volume, "<= 1e-12");
         check(c.scene + ": film mass drift", mass <= 1e-12, mass, "<= 1e-12");
+        // CG stops at Linear solver/Tolerance = 1e-10 of the step's change:
+        // its residual (4.5e-13 of the mass) is what is put back.
+        if (c.flow)
+          check(c.scene + ": largest mass put-back of the flow (CG) in a step", fixup < 1e-11, fixup, "< 1e-11");
       }
   }
 
@@ -500,21 +558,110 @@ namespace
     return fit;
   }
 
+  /// The standard double bubble, three spherical caps meeting at 120
+  /// degrees, for air volumes V1 >= V2: outer radii r1 >= r2, centres
+  /// sqrt(r1^2 + r2^2 - r1 r2) apart, and between them a cap of radius r3 =
+  /// r1 r2 / (r1 - r2) through the same ring, bulging into bubble 1. With
+  /// the ring's plane at t from centre 1 (radius a) and the volume of a cap
+  /// of height k of a sphere of radius R, pi k^2 (3R - k) / 3: V1 = cap of
+  /// sphere 1 below the plane (k = r1 + t) less the lens between the plane
+  /// and the middle cap, V2 = cap of sphere 2 above it (k = d + r2 - t)
+  /// plus the lens. V2/V1 grows with q = r2/r1 from 0 to 1: bisection on q,
+  /// then the scale from V1. Returns {r1, r2, r3}.
+  std::array<double, 3> standard_double_bubble(double V1, double V2)
+  {
+    const auto cap = [](double R, double k) { return M_PI * k * k * (3 * R - k) / 3; };
+    // Volumes for r1 = 1, r2 = q.
+    const auto volumes = [&](double q) {
+      const double d = std::sqrt(1 + q * q - q), t = (d * d + 1 - q * q) / (2 * d), a2 = 1 - t * t;
+      double       lens = 0;
+      if (q < 1)
+        {
+          const double r3 = q / (1 - q);
+          lens            = cap(r3, r3 - std::sqrt(r3 * r3 - a2));
+        }
+      return std::array<double, 2>{{cap(1, 1 + t) - lens, cap(q, d + q - t) + lens}};
+    };
+    double lo = 1e-3, hi = 1;
+    for (unsigned int k = 0; k < 200; ++k)
+      {
+        const double q = 0.5 * (lo + hi);
+        const auto   v = volumes(q);
+        (v[1] / v[0] < V2 / V1 ? lo : hi) = q;
+      }
+    const double q = 0.5 * (lo + hi), r1 = std::cbrt(V1 / volumes(q)[0]), r2 = q * r1;
+    return {{r1, r2, r1 * r2 / (r1 - r2)}};
+  }
+
+  /// Area and liquid (the integral of the P1 thickness) of the films
+  /// between a pair of regions.
+  std::array<double, 2> film_area_and_liquid(const FilmState &state, std::array<int, 2> regions)
+  {
+    const SurfaceMesh &mesh = state.mesh;
+    std::sort(regions.begin(), regions.end());
+    std::array<double, 2> sum{};
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      {
+        auto r = mesh.regions[t];
+        std::sort(r.begin(), r.end());
+        const auto &v = mesh.triangles[t];
+        if (r != regions)
+          continue;
+        const double area = 0.5 * dealii::cross_product_3d(mesh.vertices[v[1]] - mesh.vertices[v[0]],
+                                                           mesh.vertices[v[2]] - mesh.vertices[v[0]])
+                                    .norm();
+        sum[0] += area;
+        sum[1] += area * (state.thickness[v[0]] + state.thickness[v[1]] + state.thickness[v[2]]) / 3;
+      }
+    return sum;
+  }
+
   /// A double bubble relaxing from the radical-plane start (flat film
   /// between the bubbles) to the standard double bubble: three spherical
-  /// caps with 1/r3 = 1/r1 - 1/r2 meeting at 120 degrees. Angles from the
-  /// fitted spheres at their common ring (each film's tangent there,
-  /// normal to the ring, towards the film).
+  /// caps with 1/r3 = 1/r1 - 1/r2 meeting at 120 degrees. That relation and
+  /// the angles hold for any pair of volumes; the radii are what the
+  /// bubbles' air volumes (computed here from the initial mesh) fix: the
+  /// fitted radii against the exact standard double bubble of those
+  /// volumes (standard_double_bubble). Angles from the fitted spheres at
+  /// their common ring (each film's tangent there, normal to the ring,
+  /// towards the film). And the thickness: each vertex keeps its liquid
+  /// h A as the films stretch (the relaxation's remap moves it a little
+  /// and restores it per component), so from the uniform 500 nm each film
+  /// thins or thickens by its area change, which from the flat-middle start
+  /// is a few per cent.
   void double_bubble()
   {
-    std::vector<double> h, relation_error, angle_error;
+    std::vector<double> h, relation_error, angle_error, radius_error, thickness_low, thickness_high, liquid_error,
+      area_change;
     for (const double size : {0.003, 0.0015})
       {
         Simulation       sim(source_dir + "/prm/double_bubble_relax.prm",
                              quiet({"Mesh/Bubble cluster/Mesh size=" + number(size), "Images/Interval=0"}));
+        const auto       V     = enclosed_volumes(sim.state().mesh);
+        const auto       exact = standard_double_bubble(V[1], V[2]);
+        const std::array<std::array<int, 2>, 3> films = {{{{0, 1}}, {{0, 2}}, {{1, 2}}}};
+        std::array<std::array<double, 2>, 3> start{};
+        for (unsigned int f = 0; f < 3; ++f)
+          start[f] = film_area_and_liquid(sim.state(), films[f]);
         const RunSummary s     = sim.run();
         const auto      &mesh  = sim.state().mesh;
         const SphereFit  f1 = fit_film(mesh, {{0, 1}}), f2 = fit_film(mesh, {{0, 2}}), f3 = fit_film(mesh, {{1, 2}});
+        double           worst_radius = 0;
+        for (unsigned int f = 0; f < 3; ++f)
+          worst_radius = std::max(worst_radius, std::abs((f == 0 ? f1 : f == 1 ? f2 : f3).radius / exact[f] - 1));
+        radius_error.push_back(worst_radius);
+        // Each film's area change, and its liquid.
+        double stretch = 0, liquid = 0;
+        for (unsigned int f = 0; f < 3; ++f)
+          {
+            const auto now = film_area_and_liquid(sim.state(), films[f]);
+            stretch        = std::max(stretch, std::abs(now[0] / start[f][0] - 1));
+            liquid         = std::max(liquid, std::abs(now[1] / start[f][1] - 1));
+          }
+        liquid_error.push_back(liquid);
+        area_change.push_back(stretch);
+        thickness_low.push_back(s.final.min_thickness_nm);
+        thickness_high.push_back(s.final.max_thickness_nm);
         const double     curvature = 1 / f2.radius - 1 / f1.radius;
         relation_error.push_back(std::abs(1 / f3.radius - curvature) / curvature);
         // The ring where the outer spheres meet.
@@ -550,11 +697,17 @@ namespace
         std::cout << "  mesh size " << size << " (" << mesh.n_vertices() << " vertices): r1 = " << f1.radius
                   << ", r2 = " << f2.radius << ", r3 = " << f3.radius << " (flat at the start), 1/r2 - 1/r1 = " << curvature << ", 1/r3 = " << 1 / f3.radius << "; fit rms "
                   << std::max({f1.rms, f2.rms, f3.rms}) << " m; max normal speed " << s.final.max_normal_speed
-                  << " m/s; angles within " << worst << " deg of 120\n";
+                  << " m/s; angles within " << worst << " deg of 120\n"
+                  << "    air volumes " << V[1] << ", " << V[2] << " m^3: exact standard double bubble r1 = "
+                  << exact[0] << ", r2 = " << exact[1] << ", r3 = " << exact[2] << " (fits within " << worst_radius
+                  << "); thickness " << s.final.min_thickness_nm << " .. " << s.final.max_thickness_nm
+                  << " nm; films' areas changed by up to " << stretch << ", their liquid by " << liquid << "\n";
       }
     const auto p = convergence_table("Double bubble: |1/r3 - (1/r2 - 1/r1)| / (1/r2 - 1/r1) after relaxing",
                                      "motion_double_bubble.csv", "refinement", h, relation_error,
-                                     {{"max_angle_error_deg", angle_error}}, "relative_error");
+                                     {{"max_angle_error_deg", angle_error}, {"radius_error", radius_error},
+                                      {"min_thickness_nm", thickness_low}, {"max_thickness_nm", thickness_high}},
+                                     "relative_error");
     check("double bubble: 1/r3 = 1/r1 - 1/r2 within 0.5 % on the finer mesh", relation_error.back() < 5e-3,
           relation_error.back(), "< 5e-3 (1 at the flat start)");
     check("double bubble: films meet at 120 degrees within 0.1 degree", angle_error.back() < 0.1, angle_error.back(),
@@ -562,6 +715,464 @@ namespace
     check("double bubble: both errors fall with the mesh", relation_error[1] < relation_error[0] &&
                                                              angle_error[1] < angle_error[0],
           relation_error[1] / relation_error[0], "< 1");
+    // (The polyhedra hold the initial mesh's volumes, a little below the
+    // spheres': the radii converge at second order, 1.7e-3 -> 4.4e-4.)
+    check("double bubble: fitted radii against the exact standard double bubble of the air volumes, on the finer "
+          "mesh",
+          radius_error.back() < 1e-3, radius_error.back(), "< 1e-3 (relative, worst of r1, r2, r3)");
+    check("double bubble: the radius error falls with the mesh", radius_error[1] < radius_error[0],
+          radius_error[1] / radius_error[0], "< 1");
+    // Without flow each vertex keeps its liquid: only the ring's vertices,
+    // shared by three films, and the relaxation's remap move a little
+    // between the films.
+    check("double bubble: each film keeps its liquid (worst film, both meshes)",
+          std::max(liquid_error[0], liquid_error[1]) < 0.01, std::max(liquid_error[0], liquid_error[1]),
+          "< 1 % (the films' areas change by " + text(area_change.back()) + ")");
+    // The films stretch by at most 2.4 % from the flat-middle start, so the
+    // thickness should stay within a few per cent of 500 nm; next to the
+    // ring, which slides ~0.3 mm along the larger bubble's film (a fifth of
+    // a cell) while vertices move normally, it departs by up to 23 % / 39 %
+    // (mesh, not physics: it grows with refinement). Bounded so that no
+    // vertex's area halved or grew by half.
+    check("double bubble: thickness range, both meshes (from a uniform 500 nm)",
+          std::min(thickness_low[0], thickness_low[1]) > 250 && std::max(thickness_high[0], thickness_high[1]) < 750,
+          text(std::min(thickness_low[0], thickness_low[1])) + " .. " +
+            text(std::max(thickness_high[0], thickness_high[1])) + " nm (expected within 250 .. 750)");
+  }
+
+  /// A vertex on a Plateau border moves in the plane normal to the border
+  /// (its normal space has dimension 2: the films' tension may pull it
+  /// along the border, but the border is no film and moving it along
+  /// itself is a tangential, not a normal, motion); a film vertex along its
+  /// normal (1). On the double bubble's ring, five steps without tangential
+  /// relaxation: every border vertex's displacement has no component along
+  /// the border (the chord between its two border neighbours, found here
+  /// from the edges with three films), while the ring does move and its
+  /// vertices move in more than one direction of that plane.
+  void border_normal_space()
+  {
+    Simulation sim(source_dir + "/prm/double_bubble_relax.prm",
+                   quiet({"Normal motion/Tangential relaxation=0", "Simulation/End time=0.01", "Images/Interval=0"}));
+    const SurfaceMesh &mesh = sim.state().mesh;
+    std::map<std::pair<unsigned int, unsigned int>, unsigned int> films_on_edge;
+    for (const auto &t : mesh.triangles)
+      for (unsigned int k = 0; k < 3; ++k)
+        ++films_on_edge[std::minmax(t[k], t[(k + 1) % 3])];
+    std::vector<std::vector<unsigned int>> neighbours(mesh.n_vertices());
+    for (const auto &[edge, films] : films_on_edge)
+      if (films >= 3)
+        {
+          neighbours[edge.first].push_back(edge.second);
+          neighbours[edge.second].push_back(edge.first);
+        }
+    std::vector<unsigned int> border;
+    for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
+      if (neighbours[i].size() == 2)
+        border.push_back(i);
+    std::vector<dealii::Point<3>> before = mesh.vertices;
+    double along = 0, largest = 0, axial = 0, radial = 0;
+    sim.observe_steps([&](const FilmState &s) {
+      for (const unsigned int i : border)
+        {
+          Tangent t = before[neighbours[i][1]] - before[neighbours[i][0]];
+          t /= t.norm();
+          const Tangent d = s.mesh.vertices[i] - before[i];
+          along           = std::max(along, std::abs(d * t) / d.norm());
+          largest         = std::max(largest, d.norm());
+          // The ring's axis is x: its vertices move both along it and radially.
+          axial  = std::max(axial, std::abs(d[0]));
+          radial = std::max(radial, std::hypot(d[1], d[2]));
+        }
+      before = s.mesh.vertices;
+    });
+    sim.run();
+    check("double bubble ring (" + std::to_string(border.size()) +
+            " border vertices, 5 steps): displacement along the border, relative",
+          border.size() > 20 && largest > 0 && along < 1e-10, along, "< 1e-10");
+    check("the ring moves in its normal plane (largest step, axial and radial parts)",
+          largest > 1e-7 && axial > 0.1 * largest && radial > 0.1 * largest,
+          text(largest) + " m (" + text(axial) + " axial, " + text(radial) + " radial)");
+  }
+
+  /// The volume correction is a pressure impulse: a step that must change
+  /// a bubble's air volume moves vertex i by (lambda / m_i) P_i grad_i V,
+  /// m_i = rho h_i A_i its film mass, so a thin film gives way more than a
+  /// thick one (as it would to the air pressure). A bubble at rest with no
+  /// tension, 500 nm above its equator and 2000 nm below, told to grow by
+  /// 1e-5 of its volume in one step: the only motion is the correction.
+  /// Here, from the mesh alone, grad_i V = (1/3) sum of |T| n_T over the
+  /// triangles at i and A_i = sum |T| / 3: the displacement is along
+  /// grad_i V with one lambda = m_i (d_i . g_i) / |g_i|^2 for all vertices,
+  /// the thin half moving 4 x as far as the thick one.
+  void volume_correction_weights()
+  {
+    const std::string              scene = source_dir + "/prm/oscillating_bubble.prm";
+    const std::vector<std::string> base  = {"Physics/Surface tension=0", "Mesh/Displacement=0; 0; 0",
+                                           "Mesh/Icosphere/Refinement level=3",
+                                           "Initial conditions/Thickness=z > 0 ? 500 : 2000", "Images/Interval=0"};
+    double V0 = 0;
+    {
+      Simulation probe(scene, quiet(base));
+      V0 = enclosed_volumes(probe.state().mesh)[1];
+    }
+    auto o = base;
+    // The target grows linearly over 10 steps: 1e-5 of the volume in the first.
+    o.insert(o.end(), {"Normal motion/Bubble volumes=1: " + number(V0 * (1 + 1e-4)),
+                       "Normal motion/Volume change time=1e-4", "Simulation/End time=1e-5"});
+    Simulation sim(scene, quiet(o));
+    const FilmState &s0   = sim.state();
+    const auto       x0   = s0.mesh.vertices;
+    const Vector     h0   = s0.thickness;
+    const double     rho  = s0.material.density;
+    std::vector<Tangent> g(x0.size());
+    std::vector<double>  area(x0.size(), 0.);
+    for (const auto &t : s0.mesh.triangles)
+      {
+        const Tangent twice = dealii::cross_product_3d(x0[t[1]] - x0[t[0]], x0[t[2]] - x0[t[0]]);
+        for (const unsigned int i : t)
+          {
+            g[i] += twice / 6;
+            area[i] += twice.norm() / 6;
+          }
+      }
+    sim.run();
+    const double V1 = enclosed_volumes(sim.state().mesh)[1];
+    double       lo = 1e300, hi = -1e300, off = 0;
+    std::array<double, 2> give{}, count{}; // thin, thick half
+    for (unsigned int i = 0; i < x0.size(); ++i)
+      {
+        const Tangent d      = sim.state().mesh.vertices[i] - x0[i];
+        const double  lambda = rho * h0[i] * area[i] * (d * g[i]) / g[i].norm_square();
+        lo                   = std::min(lo, lambda);
+        hi                   = std::max(hi, lambda);
+        off                  = std::max(off, (d - (d * g[i]) / g[i].norm_square() * g[i]).norm() / d.norm());
+        // Per unit of grad_i V / A_i (which varies a little over the mesh).
+        const unsigned int half = h0[i] < 1e-6 ? 0 : 1;
+        give[half] += d.norm() * area[i] / g[i].norm();
+        ++count[half];
+      }
+    const double ratio = (give[0] / count[0]) / (give[1] / count[1]);
+    std::cout << "  air volume grew by " << V1 / V0 - 1 << "; lambda " << lo << " .. " << hi << "\n";
+    check("the bubble grew by its target (1e-5)", std::abs((V1 / V0 - 1) / 1e-5 - 1) < 1e-8, V1 / V0 - 1, "1e-5");
+    check("displacement along grad V (relative part across it)", off < 1e-6, off, "< 1e-6");
+    check("one lambda for all vertices: displacement = (lambda / m_i) grad_i V (spread, relative)",
+          (hi - lo) / hi < 1e-6, (hi - lo) / hi, "< 1e-6");
+    check("the thin half gives way 4 x as far as the thick one (mean, per unit of grad_i V / A_i)",
+          std::abs(ratio - 4) < 1e-6, ratio, "4");
+  }
+
+  /// A film of @p mesh at rest: thickness @p h(x) [m], no velocity.
+  FilmState film_at_rest(const SurfaceMesh &mesh, const std::function<double(const dealii::Point<3> &)> &h)
+  {
+    FilmState state;
+    state.mesh = mesh;
+    state.fem  = std::make_unique<SurfaceFEM>(state.mesh);
+    state.thickness.reinit(mesh.n_vertices());
+    state.thickness_rate.reinit(mesh.n_vertices());
+    for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
+      state.thickness[i] = h(mesh.vertices[i]);
+    state.velocity.assign(mesh.n_triangles(), Tangent());
+    return state;
+  }
+
+  /// @p steps slides of the mesh by tangential relaxation alone (no motion
+  /// of the film), as normal motion applies them; @p observe after each.
+  void slide(FilmState &state, double fraction, unsigned int steps, bool remap = true,
+             const std::function<void(const FilmState &)> &observe = {})
+  {
+    const VertexStars stars(state.mesh);
+    for (unsigned int k = 0; k < steps; ++k)
+      {
+        const NormalSpaces spaces(state);
+        const auto         d = tangential_relaxation(state, spaces, fraction);
+        if (remap)
+          move_surface(state, state.mesh.vertices, &d, nullptr, 0, &stars);
+        else
+          {
+            // The slide taken as a motion of the film (the defect this
+            // guards): h scaled by the slid areas, not re-sampled.
+            auto x = state.mesh.vertices;
+            for (unsigned int i = 0; i < x.size(); ++i)
+              x[i] += d[i];
+            move_surface(state, x);
+          }
+        if (observe)
+          observe(state);
+      }
+  }
+
+  double relative_spread(const Vector &h)
+  {
+    const auto [lo, hi] = std::minmax_element(h.begin(), h.end());
+    return (*hi - *lo) / *lo;
+  }
+
+  /// Tangential relaxation moves the mesh along the film, not the film:
+  /// the thickness is re-sampled, never stretched. A uniform h stays
+  /// uniform under any relaxation, on a flat film, a sphere and three
+  /// films at a Plateau border (whose vertices slide along it); a linear h
+  /// on a flat film stays the same linear function at the slid vertices;
+  /// a smooth bump is re-sampled to second order; liquid per component is
+  /// exact. Then the same through the stage, as a user runs it: a flat
+  /// jiggled film and a bubble at rest keep their thickness.
+  void relaxation_slide()
+  {
+    const double h0 = 500e-9;
+    // Jiggled flat rectangle (irregular triangles for relaxation to even out).
+    std::mt19937 random(5);
+    std::uniform_real_distribution<double> u(-0.35, 0.35);
+    const unsigned int n = 16;
+    SurfaceMesh flat = rectangle({0, 0, 0}, Tangent{{0.1, 0, 0}}, Tangent{{0, 0.1, 0}}, n, n, {{1, 1, 1, 1}});
+    for (unsigned int j = 1; j < n; ++j)
+      for (unsigned int i = 1; i < n; ++i)
+        {
+          flat.vertices[j * (n + 1) + i][0] += u(random) * 0.1 / n;
+          flat.vertices[j * (n + 1) + i][1] += u(random) * 0.1 / n;
+        }
+    SurfaceMesh sphere = icosphere({0, 0, 0}, 0.02, 8);
+    for (auto &x : sphere.vertices)
+      {
+        for (unsigned int d = 0; d < 3; ++d)
+          x[d] += u(random) * 0.02 / 40;
+        x = dealii::Point<3>(0.02 * (x / x.norm()));
+      }
+    SurfaceMesh fan = film_fan({0, 0, 0}, Tangent{{0, 0, 0.05}}, {0, 2.0, 4.2}, 0.04, 8, 10);
+    for (auto &x : fan.vertices)
+      if (x[2] > 1e-9 && x[2] < 0.05 - 1e-9)
+        x[2] += u(random) * 0.05 / 25; // border and films: uneven spacing along the border
+    validate_and_orient(flat, "jiggled square");
+    validate_and_orient(sphere, "jiggled sphere");
+    validate_and_orient(fan, "three films");
+    for (const auto &[name, mesh] : std::vector<std::pair<std::string, const SurfaceMesh *>>{
+           {"flat film", &flat}, {"sphere", &sphere}, {"three films at a border", &fan}})
+      for (const double fraction : {0.05, 0.5, 1.0})
+        {
+          FilmState state = film_at_rest(*mesh, [&](const dealii::Point<3> &) { return h0; });
+          // A uniform flow on the flat film: the slid mesh samples the same.
+          const Tangent u0{{0.01, -0.02, 0}};
+          if (mesh == &flat)
+            state.velocity.assign(flat.n_triangles(), u0);
+          double    moved = 0;
+          const auto start = state.mesh.vertices;
+          slide(state, fraction, 200);
+          if (mesh == &flat)
+            {
+              double du = 0;
+              for (const auto &v : state.velocity)
+                du = std::max(du, (v - u0).norm() / u0.norm());
+              check("flat film, uniform velocity, relaxation " + text(fraction) + ": largest relative change", du <= 1e-12,
+                    du, "<= 1e-12");
+            }
+          for (unsigned int i = 0; i < start.size(); ++i)
+            moved = std::max(moved, (state.mesh.vertices[i] - start[i]).norm());
+          check(name + ", uniform h, relaxation " + text(fraction) + ", 200 slides (vertices moved up to " +
+                  text(moved * 1e3) + " mm): relative spread of h",
+                relative_spread(state.thickness) <= 1e-12 && moved > 1e-4, relative_spread(state.thickness),
+                "<= 1e-12 (before the fix: 439.7..541.0 nm on the flat film at 0.05)");
+        }
+
+    // Linear h on the flat film, and a smooth bump: the re-sampled field
+    // against the exact one at the slid vertices, with the remap and
+    // without it (h left at the values of where the vertices were).
+    const auto linear = [&](const dealii::Point<3> &x) { return h0 * (1 + 2 * x[0] + 3 * x[1]); };
+    const auto bump   = [&](const dealii::Point<3> &x) {
+      return h0 * (1 + 0.5 * std::exp(-((x[0] - 0.05) * (x[0] - 0.05) + (x[1] - 0.05) * (x[1] - 0.05)) / 4e-4));
+    };
+    const auto error = [](const FilmState &s, const std::function<double(const dealii::Point<3> &)> &f) {
+      double e = 0;
+      for (unsigned int i = 0; i < s.mesh.n_vertices(); ++i)
+        e = std::max(e, std::abs(s.thickness[i] - f(s.mesh.vertices[i])) / f(s.mesh.vertices[i]));
+      return e;
+    };
+    for (const bool remap : {true, false})
+      {
+        FilmState state = film_at_rest(flat, linear);
+        double    worst = 0;
+        slide(state, 0.5, 200, remap, [&](const FilmState &s) { worst = std::max(worst, error(s, linear)); });
+        if (remap)
+          check("flat film, linear h, relaxation 0.5, 200 slides: max relative error at the slid vertices", worst <= 1e-13,
+                worst, "<= 1e-13 (P1 re-sampling of a linear field is exact; measured 3e-14)");
+        else
+          check("the same taken as a stretch of the film (no re-sampling) is caught", worst > 1e-3, worst,
+                "> 1e-3");
+      }
+    {
+      // The bump on meshes of 16, 32, 64 cells per side, each slid 20 times
+      // with relaxation 0.5: the re-sampling error falls at second order.
+      std::vector<double> cells, errors;
+      for (const unsigned int m : {16u, 32u, 64u})
+        {
+          SurfaceMesh mesh = rectangle({0, 0, 0}, Tangent{{0.1, 0, 0}}, Tangent{{0, 0.1, 0}}, m, m, {{1, 1, 1, 1}});
+          std::mt19937 r(7);
+          for (unsigned int j = 1; j < m; ++j)
+            for (unsigned int i = 1; i < m; ++i)
+              {
+                mesh.vertices[j * (m + 1) + i][0] += u(r) * 0.1 / m;
+                mesh.vertices[j * (m + 1) + i][1] += u(r) * 0.1 / m;
+              }
+          validate_and_orient(mesh, "jiggled square");
+          FilmState state = film_at_rest(mesh, bump);
+          const double mass0 = state.fem->lumped_mass() * state.thickness;
+          double       worst = 0, mass = 0;
+          slide(state, 0.5, 20, true, [&](const FilmState &s) {
+            worst = std::max(worst, error(s, bump));
+            mass  = std::max(mass, std::abs(s.fem->lumped_mass() * s.thickness - mass0) / mass0);
+          });
+          cells.push_back(m);
+          errors.push_back(worst);
+          check("bump, " + std::to_string(m) + "^2 cells: liquid after every slide", mass <= 1e-13, mass, "<= 1e-13 (round-off)");
+        }
+      const auto p = convergence_table("Thickness re-sampled by 20 slides (relaxation 0.5) of a Gaussian bump, "
+                                       "jiggled square",
+                                       "motion_relaxation_remap.csv", "cells", cells, errors);
+      check("bump re-sampled at second order (order on the finest pair)", p.back() > 1.7, p.back(), "> 1.7");
+    }
+
+    // Through the stage, as a user runs it: the flat jiggled film written
+    // as an OBJ (its boundary is the wire) at rest, normal motion with
+    // relaxation; and a bubble at rest, with relaxation and without.
+    const std::string obj = results_file("relaxation_flat.obj");
+    {
+      std::ofstream out(obj);
+      out.precision(17);
+      for (const auto &x : flat.vertices)
+        out << "v " << x[0] << " " << x[1] << " " << x[2] << "\n";
+      for (const auto &t : flat.triangles)
+        out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+    }
+    const auto thickness_range = [&](const std::string &scene, std::vector<std::string> o) {
+      o.push_back("Images/Interval=0");
+      Simulation sim(scene, quiet(o));
+      sim.run();
+      const auto [lo, hi] = std::minmax_element(sim.state().thickness.begin(), sim.state().thickness.end());
+      return std::pair<double, double>(*lo * 1e9, *hi * 1e9);
+    };
+    const std::vector<std::string> flat_scene = {
+      "Mesh/Source=file", "Mesh/File/File name=" + obj, "Mesh/Displacement=0; 0; 0", "Initial conditions/Thickness=500",
+      "Simulation/Stages=normal motion",
+      "Physics/Gravity=0, 0, 0",
+      "Simulation/Time step=1e-4", "Simulation/End time=0.02", "Normal motion/Tangential relaxation=0.05"};
+    const auto [flat_lo, flat_hi] = thickness_range(source_dir + "/prm/oscillating_bubble.prm", flat_scene);
+    check("stage: jiggled flat film at rest, relaxation 0.05, 200 steps: h range [nm] " + text(flat_lo) + ".." +
+            text(flat_hi),
+          std::abs(flat_lo - 500) < 5e-10 && std::abs(flat_hi - 500) < 5e-10, flat_hi - flat_lo,
+          "500..500 to 1e-12 (before: 439.7..541.0)");
+    std::vector<std::pair<double, double>> bubble;
+    for (const std::string fraction : {"0", "0.05"})
+      bubble.push_back(thickness_range(source_dir + "/prm/oscillating_bubble.prm",
+                                       {"Mesh/Displacement=0; 0; 0", "Initial conditions/Thickness=500",
+                                        "Mesh/Icosphere/Refinement level=3",
+                                        "Simulation/End time=0.002", "Normal motion/Tangential relaxation=" + fraction}));
+    check("stage: bubble at rest (level 3, 200 steps), h range with relaxation 0.05 [" + text(bubble[1].first) + ", " +
+            text(bubble[1].second) + "] nm against 0 [" + text(bubble[0].first) + ", " + text(bubble[0].second) + "]",
+          std::abs(bubble[1].first - bubble[0].first) < 0.05 && std::abs(bubble[1].second - bubble[0].second) < 0.05,
+          std::max(std::abs(bubble[1].first - bubble[0].first), std::abs(bubble[1].second - bubble[0].second)),
+          "< 0.05 nm apart (before the fix: 474..553)");
+  }
+
+  /// Film mass on a fine moving mesh that relaxes (the catenoid, 4.9k
+  /// vertices, 400 steps; the relaxation puts each component's liquid back
+  /// every step): the drift stays at the round-off of the steps, not of
+  /// the sums over the vertices, which random-walked to 2.5e-13 in 1000
+  /// steps on 10k vertices when the liquid was summed in double.
+  void mass_round_off()
+  {
+    Simulation sim(source_dir + "/prm/catenoid.prm",
+                   quiet({"Mesh/File/Mesh size factor=0.5", "Simulation/End time=0.8", "Images/Interval=0"}));
+    // Summed here independently of the code (extended precision).
+    const auto liquid = [](const FilmState &s) {
+      long double m = 0;
+      for (unsigned int i = 0; i < s.mesh.n_vertices(); ++i)
+        m += static_cast<long double>(s.thickness[i]) * s.fem->lumped_mass()[i];
+      return m;
+    };
+    const long double m0    = liquid(sim.state());
+    double            drift = 0;
+    sim.observe_steps([&](const FilmState &s) { drift = std::max(drift, double(std::abs(liquid(s) - m0) / m0)); });
+    sim.run();
+    check("catenoid, " + std::to_string(sim.state().mesh.n_vertices()) + " vertices, relaxation 0.05, " +
+            std::to_string(sim.state().step) + " steps: largest relative film mass drift",
+          drift <= 1e-14, drift, "<= 1e-14 (measured 2e-15; 4e-14 with the liquid summed in double)");
+  }
+
+  /// Linear solver/Method = auto on a moving surface: factored while the
+  /// matrix stays, CG with Jacobi once it changes (a factorisation redone
+  /// every step cost 13 ms of an 18 ms flow step on the authors' moving
+  /// 10bubbles, lamella-foam-benchmark); the solutions agree with the
+  /// direct solver's to the CG tolerance, alone and in a moving run.
+  void auto_solver()
+  {
+    SurfaceMesh mesh = icosphere({0, 0, 0}, 0.02, 8);
+    SurfaceFEM  fem(mesh);
+    dealii::SparseMatrix<double> A(fem.sparsity_pattern());
+    A.copy_from(fem.mass_matrix());
+    A.add(1e-6, fem.stiffness_matrix());
+    Vector b(fem.n_dofs()), x(fem.n_dofs()), y(fem.n_dofs());
+    for (unsigned int i = 0; i < b.size(); ++i)
+      b[i] = std::cos(3 * mesh.vertices[i][0] / 0.02) * fem.lumped_mass()[i];
+    SPDSolver solver;
+    LinearSolverSettings settings; // Method = auto
+    solver.initialize(A, settings);
+    const std::string first = solver.method();
+    solver.solve(b, x);
+    A.add(1e-7, fem.stiffness_matrix()); // the values changed, as on a moving surface
+    solver.initialize(A, settings);
+    const std::string second = solver.method();
+    solver.solve(b, y);
+    SPDSolver exact;
+    settings.method = "direct";
+    exact.initialize(A, settings);
+    Vector z(fem.n_dofs());
+    exact.solve(b, z);
+    z -= y;
+    check("auto: 'direct' while the matrix stays, then 'cg' (" + first + ", " + second + ")",
+          first == "direct" && second == "cg", first + " then " + second);
+    check("auto: the CG solution against the direct one (relative)", z.linfty_norm() <= 1e-8 * y.linfty_norm(),
+          z.linfty_norm() / y.linfty_norm(), "<= 1e-8");
+
+    // A moving run (the deforming sphere, flow + motion, level 3, 50 steps).
+    std::vector<Vector> h;
+    for (const std::string method : {"auto", "direct"})
+      {
+        Simulation sim(source_dir + "/prm/deforming_sphere.prm",
+                       quiet({"Mesh/Icosphere/Refinement level=3", "Simulation/End time=0.1", "Images/Interval=0",
+                              "Linear solver/Method=" + method}));
+        sim.run();
+        h.push_back(sim.state().thickness);
+      }
+    Vector d = h[0];
+    d -= h[1];
+    check("deforming sphere, 50 steps: thickness with auto against direct (relative)",
+          d.linfty_norm() <= 1e-8 * h[1].linfty_norm(), d.linfty_norm() / h[1].linfty_norm(), "<= 1e-8");
+  }
+
+  /// A film whose vertex areas collapse (a bubble deflated to 3e-4 of its
+  /// volume in 10 ms) thickens beyond the blow-up detector's range: the
+  /// diagnosis names the vertex's lumped area, its triangles' shape
+  /// quality and the normal speed there, not only the thickness.
+  void collapse_diagnosis()
+  {
+    std::string diagnosis;
+    try
+      {
+        Simulation sim(source_dir + "/prm/oscillating_bubble.prm",
+                       quiet({"Mesh/Displacement=0; 0; 0", "Initial conditions/Thickness=500",
+                              "Mesh/Icosphere/Refinement level=2", "Normal motion/Integrator=semi-implicit",
+                              "Normal motion/Bubble volumes=1: 1e-8", "Normal motion/Volume change time=0.01",
+                              "Simulation/End time=0.02", "Images/Interval=0"}));
+        sim.run();
+      }
+    catch (const NumericalBreakdown &e)
+      {
+        diagnosis = e.what();
+      }
+    std::cout << "  " << diagnosis << "\n";
+    const bool named = diagnosis.find("thickness left its physical range") != std::string::npos &&
+                       diagnosis.find("lumped area") != std::string::npos &&
+                       diagnosis.find("shape quality of its triangles") != std::string::npos &&
+                       diagnosis.find("normal speed") != std::string::npos;
+    check("a collapsing film's blow-up names the vertex's area, its triangles' quality and its speed", named,
+          named ? "named" : "missing: '" + diagnosis + "'");
   }
 
   /// The film's weight: a free bubble falls at g (tension and air pressure
@@ -572,7 +1183,8 @@ namespace
       {
         Simulation sim(source_dir + "/prm/oscillating_bubble.prm",
                        quiet({"Physics/Gravity=0, 0, -9.81", "Normal motion/Weight=" + std::string(on ? "true" : "false"),
-                              "Mesh/Displacement=0; 0; 0", "Mesh/Icosphere/Refinement level=4",
+                              "Mesh/Displacement=0; 0; 0", "Initial conditions/Thickness=500",
+                              "Mesh/Icosphere/Refinement level=4",
                               "Simulation/End time=0.002", "Images/Interval=0"}));
         // The enclosed air's centroid: vertices move along their normals
         // only, so the vertices' own centroid is no measure of the fall.
@@ -606,5 +1218,9 @@ int main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
   return run_cases(argc, argv, {{"catenoid", catenoid}, {"oscillation", oscillation},
                                 {"stability_limit", stability_limit}, {"volume_and_mass", volume_and_mass},
-                                {"stability_map", stability_map}, {"double_bubble", double_bubble}, {"weight", weight}});
+                                {"stability_map", stability_map}, {"double_bubble", double_bubble},
+                                {"border_normal_space", border_normal_space},
+                                {"volume_correction_weights", volume_correction_weights}, {"weight", weight},
+                                {"relaxation_slide", relaxation_slide}, {"collapse_diagnosis", collapse_diagnosis},
+                                {"mass_round_off", mass_round_off}, {"auto_solver", auto_solver}});
 }

@@ -11,6 +11,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <deal.II/base/convergence_table.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -132,13 +133,51 @@ namespace lamella::testing
     return p;
   }
 
+  /// A run's film mass: the final relative drift (worst component) and,
+  /// over every step, the largest mass correction a scheme made
+  /// (StepReport::mass_fixup, relative, measured before it was applied).
+  struct MassRecord
+  {
+    double       drift = 0, fixup = 0;
+    unsigned int steps = 0;
+  };
+
+  /// Runs @p sim (a lamella::Simulation) to its end, watching every step.
+  /// A scheme that conserves mass by its form puts back only round-off:
+  /// the fixup is what shows it, the drift after the put-back does not.
+  template <class Simulation>
+  MassRecord run_watching_mass(Simulation &sim)
+  {
+    MassRecord record;
+    sim.observe_steps([&record](const auto &state) {
+      record.fixup = std::max(record.fixup, state.report.mass_fixup);
+      ++record.steps;
+    });
+    record.drift = sim.run().final.mass_drift;
+    return record;
+  }
+
   /// Runs the cases named on the command line (all when none is named). A
-  /// case that throws fails with the exception's message. A name that is no
-  /// case is a failure, so a misspelt CTest entry cannot pass by running
-  /// nothing.
+  /// case that throws fails with the exception's message. --help lists the
+  /// cases; anything that is no case (a misspelt CTest entry, an option)
+  /// is refused with one line before any case runs, so it cannot pass by
+  /// running nothing or run what was not asked for.
   inline int run_cases(int argc, char **argv,
                        const std::vector<std::pair<std::string, std::function<void()>>> &cases)
   {
+    const std::string program = std::filesystem::path(argv[0]).filename().string();
+    std::string       names;
+    for (const auto &entry : cases)
+      names += " " + entry.first;
+    for (int k = 1; k < argc; ++k)
+      if (std::string(argv[k]) == "--help" || std::string(argv[k]) == "-h")
+        {
+          std::cout << "usage: " << program << " [CASE ...]\n"
+                    << "Runs the named cases, all when none is named; prints PASS or FAIL per "
+                       "check and exits 1 if any fails.\ncases:"
+                    << names << "\n";
+          return 0;
+        }
     for (int k = 1; k < argc; ++k)
       {
         bool known = false;
@@ -146,11 +185,11 @@ namespace lamella::testing
           known = known || entry.first == argv[k];
         if (!known)
           {
-            std::cout << "FAIL unknown case '" << argv[k] << "' (known:";
-            for (const auto &entry : cases)
-              std::cout << " " << entry.first;
-            std::cout << ")\n";
-            ++failures();
+            const std::string arg = argv[k];
+            std::cerr << program << ": error: "
+                      << (arg.rfind("-", 0) == 0 ? "unknown option '" : "unknown case '") << arg
+                      << "' (cases:" << names << "; see --help)" << std::endl;
+            return 1;
           }
       }
     for (const auto &[name, body] : cases)
