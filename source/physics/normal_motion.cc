@@ -56,7 +56,8 @@ namespace lamella
     prm.declare_entry("Minimum quality", "0.05", Patterns::Double(0, 1),
                       "The run stops when a triangle's shape quality (4 sqrt(3) area / sum of squared "
                       "edges, 1 equilateral) falls below this (remeshing is not implemented yet). An input "
-                      "mesh already below it is refused at start-up.");
+                      "mesh already below it is refused at start-up unless Tangential relaxation may "
+                      "even it out.");
     prm.leave_subsection();
   }
 
@@ -152,10 +153,12 @@ namespace lamella
             << "a time of several steps";
         throw InputError(msg.str());
       }
-    // A mesh that starts below the quality the run stops at: it is the
-    // input's fault, not the motion's.
+    // A mesh that starts below the quality the run stops at, with nothing
+    // to improve it (tangential relaxation evens a jiggled mesh out within
+    // a few steps): the run would stop at step 1, and it is the input's
+    // fault, not the motion's.
     unsigned int below = 0, worst = 0;
-    for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
+    for (unsigned int t = 0; t < state.mesh.n_triangles() && !(relaxation > 0); ++t)
       if (const double q = triangle_quality(state.mesh, t); q < minimum_quality)
         {
           ++below;
@@ -170,7 +173,8 @@ namespace lamella
         msg << origin["Minimum quality"] << ": the input mesh is below it before anything moved: " << below << " of "
             << state.mesh.n_triangles() << " triangles, the worst triangle " << worst + 1 << " at (" << c[0] << ", "
             << c[1] << ", " << c[2] << ") with shape quality " << triangle_quality(state.mesh, worst)
-            << " (remeshing is not implemented yet): give a more regular mesh, or a lower Minimum quality";
+            << " (remeshing is not implemented yet): give a more regular mesh, Tangential relaxation to even it "
+               "out, or a lower Minimum quality";
         throw InputError(msg.str());
       }
     state.air_volume_target = target_volumes(state.time);
