@@ -319,6 +319,11 @@ end"
 expect_error "an input mesh below Minimum quality refused at start-up" 1 \
   "error: $work/nm_quality.prm (default value): Normal motion/Minimum quality = '0.05': the input mesh is below it before anything moved: 200 of 200 triangles" \
   "$work/nm_quality.prm"
+# With relaxation the run may start (a jiggled mesh is evened out in a
+# step); when the input's triangles stay below, the stop blames the input.
+expect_error "an input mesh relaxation cannot lift: the stop blames the input" 3 \
+  "has shape quality 0.0173188, below Normal motion/Minimum quality = 0.05: it was 0.0173188 in the input mesh (200 triangles were below) and Tangential relaxation has not lifted it" \
+  "$work/nm_quality.prm" -s "Normal motion/Tangential relaxation=0.05"
 scene "$work/twins.prm" "subsection Mesh
   set Source = bubble cluster
   subsection Bubble cluster

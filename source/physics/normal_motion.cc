@@ -154,18 +154,21 @@ namespace lamella
         throw InputError(msg.str());
       }
     // A mesh that starts below the quality the run stops at, with nothing
-    // to improve it (tangential relaxation evens a jiggled mesh out within
-    // a few steps): the run would stop at step 1, and it is the input's
-    // fault, not the motion's.
+    // to improve it: the run would stop at step 1, and it is the input's
+    // fault, not the motion's. Tangential relaxation may even it out in
+    // the first steps (a jiggled square's is); the triangles it starts
+    // from are kept, so that if it does not, the stop blames the input.
     unsigned int below = 0, worst = 0;
-    for (unsigned int t = 0; t < state.mesh.n_triangles() && !(relaxation > 0); ++t)
+    input_below.clear();
+    for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
       if (const double q = triangle_quality(state.mesh, t); q < minimum_quality)
         {
           ++below;
+          input_below[t] = q;
           if (q < triangle_quality(state.mesh, worst))
             worst = t;
         }
-    if (below > 0)
+    if (below > 0 && !(relaxation > 0))
       {
         const auto            &v = state.mesh.triangles[worst];
         const dealii::Point<3> c((state.mesh.vertices[v[0]] + state.mesh.vertices[v[1]] + state.mesh.vertices[v[2]]) / 3.);
@@ -379,10 +382,15 @@ namespace lamella
         const auto        &v = state.mesh.triangles[where];
         const dealii::Point<3> c((state.mesh.vertices[v[0]] + state.mesh.vertices[v[1]] + state.mesh.vertices[v[2]]) / 3.);
         std::ostringstream msg;
-        msg << "mesh quality: triangle " << where << " at (" << c[0] << ", " << c[1] << ", " << c[2]
-            << ") has shape quality " << worst << ", below Normal motion/Minimum quality = " << minimum_quality
-            << " (the surface deformed more than its mesh can follow; remeshing is not implemented yet: try "
-               "Normal motion/Tangential relaxation or a finer mesh)";
+        msg << "mesh quality: triangle " << where + 1 << " at (" << c[0] << ", " << c[1] << ", " << c[2]
+            << ") has shape quality " << worst << ", below Normal motion/Minimum quality = " << minimum_quality;
+        if (const auto input = input_below.find(where); input != input_below.end())
+          msg << ": it was " << input->second << " in the input mesh (" << input_below.size()
+              << " triangles were below) and Tangential relaxation has not lifted it; give a more regular "
+                 "mesh or a lower Minimum quality (remeshing is not implemented yet)";
+        else
+          msg << " (the surface deformed more than its mesh can follow; remeshing is not implemented yet: try "
+                 "Normal motion/Tangential relaxation or a finer mesh)";
         throw NumericalBreakdown(msg.str());
       }
     lap("quality");

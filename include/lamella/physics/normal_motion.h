@@ -82,6 +82,9 @@ namespace lamella
     /// Each vertex's connected component, for the liquid kept by relaxation.
     std::vector<unsigned int>      component;
     unsigned int                   n_components = 0;
+    /// The input mesh's triangles below Minimum quality, with their quality
+    /// (only with relaxation, which may lift them; else refused).
+    std::map<unsigned int, double> input_below;
     /// Each vertex's triangles, for the thickness re-sampled by relaxation.
     std::unique_ptr<VertexStars>   stars;
   };
