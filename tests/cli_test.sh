@@ -5,13 +5,7 @@
 set -u
 lamella=$1
 src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-
-pass() { echo "PASS $1"; passed=$((passed + 1)); }
-fail() { echo "FAIL $1"; failed=$((failed + 1)); }
+source "$(dirname "$0")/shell_checks.sh"
 
 # expect_error NAME EXIT_CODE NEEDLE ARGS...: exit code, exactly one line on
 # stderr, containing NEEDLE, nothing on stdout but the banner, no output dir.
@@ -386,5 +380,4 @@ expect_error "split scheme's step above its limit named as the cause" 3 \
 grep -q "supersonic" "$work/err" && fail "a still film's blow-up was called supersonic" \
   || pass "a still film's blow-up is not called supersonic"
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

@@ -9,17 +9,13 @@
 set -u
 lamella=$1
 src=$2
-work=$(mktemp -d)
+source "$(dirname "$0")/shell_checks.sh"
 mounted=""
 cleanup() {
   [ -n "$mounted" ] && umount "$mounted"
   rm -rf "$work"
 }
 trap cleanup EXIT
-passed=0
-failed=0
-pass() { echo "PASS $1"; passed=$((passed + 1)); }
-fail() { echo "FAIL $1"; failed=$((failed + 1)); }
 
 scene=$src/prm/capillary_waves_square.prm
 settings=(-s "Simulation/End time=2" -s "Mesh/Rectangle/Subdivisions=24,24" -s "Output/Interval=5"
@@ -99,5 +95,4 @@ else
   echo "SKIP tmpfs: needs root and mount (the /dev/full case above covers the same paths)"
 fi
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

@@ -7,12 +7,7 @@
 set -u
 lamella=$1
 src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-pass() { echo "PASS $1"; passed=$((passed + 1)); }
-fail() { echo "FAIL $1"; failed=$((failed + 1)); }
+source "$(dirname "$0")/shell_checks.sh"
 
 scene=$src/prm/capillary_waves_square.prm
 dt=0.01
@@ -105,5 +100,4 @@ interrupt sigterm TERM 143 25
 interrupt sigint INT 130 25
 interrupt sigterm_without_checkpoint TERM 143 0
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

@@ -10,13 +10,8 @@
 set -u
 src=$(cd "$1" && pwd)
 shift
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/shell_checks.sh"
 mkdir "$work/cwd"
-passed=0
-failed=0
-pass() { echo "PASS $1"; passed=$((passed + 1)); }
-fail() { echo "FAIL $1"; failed=$((failed + 1)); }
 data_sum() { (cd "$src/doc/data" && find . -type f -exec md5sum {} + | sort | md5sum); }
 data_before=$(data_sum)
 
@@ -124,5 +119,4 @@ left=$(ls -A "$work/cwd")
 [ -z "$left" ] && pass "nothing was written into the working folder" || fail "written into the working folder: $left"
 [ "$(data_sum)" = "$data_before" ] && pass "doc/data unchanged" || fail "doc/data changed"
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

@@ -7,11 +7,8 @@ set -u
 lamella=$(realpath "$1")
 src=$(realpath "$2")
 readme=$src/README.md
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/shell_checks.sh"
 cd "$work"
-passed=0
-failed=0
 printed=()
 
 # example NAME ARGS...: runs lamella in the scratch folder, its one stderr
@@ -97,5 +94,4 @@ while IFS= read -r line; do
   fi
 done < <(sed -n '/^### When something is wrong/,/^##/p' "$readme" | grep -E '^lamella: (error|stopped): ')
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

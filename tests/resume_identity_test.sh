@@ -12,12 +12,7 @@
 set -u
 lamella=$1
 src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-pass() { echo "PASS $1"; passed=$((passed + 1)); }
-fail() { echo "FAIL $1"; failed=$((failed + 1)); }
+source "$(dirname "$0")/shell_checks.sh"
 
 settings=(-s "Output/Interval=5" -s "Output/Diagnostics interval=1" -s "Output/Checkpoint interval=5" -s "Output/Progress=false"
           -s "Images/Interval=0")
@@ -139,5 +134,4 @@ fi
 [ "$(field "$work/edited" state_digest)" = "$(field "$work/unedited" state_digest)" ] \
   && pass "the edit did not act: the run ends as the unedited scene does" || fail "the edited scene file changed the resumed run"
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

@@ -7,13 +7,7 @@
 set -u
 lamella=$(realpath "$1")
 src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-
-pass() { echo "PASS $1"; passed=$((passed + 1)); }
-fail() { echo "FAIL $1"; failed=$((failed + 1)); }
+source "$(dirname "$0")/shell_checks.sh"
 
 # The (2,1) mode of a 10 cm square film, Crank-Nicolson: second order in h
 # and dt, so refining both by 2 must show order ~2 in h.
@@ -180,5 +174,4 @@ while IFS= read -r line; do
   [ $found -eq 1 ] || fail "README study example not re-made here (stale?): $line"
 done < <(grep -E "^lamella: (error|stopped): (--study|study run)" "$src/README.md")
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish
