@@ -52,7 +52,10 @@ namespace lamella
     prm.declare_entry("Tangential relaxation", "0", Patterns::Double(0, 1),
                       "Fraction of the way each vertex moves per step towards the centroid of its "
                       "triangles, tangentially (along its border on a Plateau border; junctions and "
-                      "wires stay): keeps triangles shaped under moderate deformation. 0: none.");
+                      "wires stay): keeps triangles shaped under moderate deformation. The slide moves "
+                      "the mesh, not the film: the thickness is re-sampled at the slid vertices (a "
+                      "uniform film stays uniform; each component keeps its liquid exactly), not "
+                      "stretched. 0: none.");
     prm.declare_entry("Minimum quality", "0.05", Patterns::Double(0, 1),
                       "The run stops when a triangle's shape quality (4 sqrt(3) area / sum of squared "
                       "edges, 1 equilateral) falls below this (remeshing is not implemented yet). An input "
