@@ -124,9 +124,12 @@ namespace lamella
             const dealii::Point<3> p = at[i] + slide[i];
             // The star's triangle that holds p best: largest smallest
             // barycentric coordinate (p projected onto its plane).
-            double                best = -std::numeric_limits<double>::infinity();
-            std::array<double, 3> weight{{1, 0, 0}};
+            // (Until one is found: the vertex's own value.)
+            double                best  = -std::numeric_limits<double>::infinity();
             unsigned int          where = stars.triangle[stars.offset[i]];
+            std::array<double, 3> weight{};
+            for (unsigned int k = 0; k < 3; ++k)
+              weight[k] = mesh.triangles[where][k] == i;
             for (unsigned int k = stars.offset[i]; k < stars.offset[i + 1]; ++k)
               {
                 const auto   &v  = mesh.triangles[stars.triangle[k]];
