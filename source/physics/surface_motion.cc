@@ -220,6 +220,14 @@ namespace lamella
     // The film's motion: liquid per vertex kept, velocity in the edge basis.
     const auto   coefficients = edge_coefficients(mesh, mesh.vertices, state.velocity);
     const Vector area_before  = fem.lumped_mass();
+    const auto   stretch      = [&](const Vector &area_moved) {
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          const double factor = area_before[i] / area_moved[i];
+          state.thickness[i] *= factor;
+          state.thickness_rate[i] *= factor;
+        }
+    };
     std::vector<unsigned int> own_component;
     std::vector<double>       liquid;
     if (slide)
@@ -230,13 +238,7 @@ namespace lamella
             component     = &own_component;
           }
         liquid = component_masses(state, *component, n_components);
-        const Vector area_moved = lumped_areas(mesh, film_end);
-        for (unsigned int i = 0; i < n; ++i)
-          {
-            const double stretch = area_before[i] / area_moved[i];
-            state.thickness[i] *= stretch;
-            state.thickness_rate[i] *= stretch;
-          }
+        stretch(lumped_areas(mesh, film_end));
         // The slide: the fields re-sampled on the film as it stands.
         std::unique_ptr<VertexStars> own_stars;
         if (!stars)
@@ -262,17 +264,8 @@ namespace lamella
     fem.move_vertices();
     ++state.geometry_version;
 
-    const Vector &area_after = fem.lumped_mass();
     if (!slide)
-      {
-        for (unsigned int i = 0; i < n; ++i)
-          {
-            const double stretch = area_before[i] / area_after[i];
-            state.thickness[i] *= stretch;
-            state.thickness_rate[i] *= stretch;
-          }
-        return;
-      }
+      return stretch(fem.lumped_mass());
     // The slide changes the discrete area of a curved film a little (a
     // vertex leaves the surface by |slide|^2 / 2R): each component's
     // liquid is put back exactly by one factor, so uniform stays uniform.
