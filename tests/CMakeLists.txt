@@ -77,7 +77,11 @@ lamella_test_program(test_foam junction_constant junction_split junction_blob fo
   fill_from_junction continuity foam_waves foam_solvers)
 lamella_test_program(test_output thickness_rate hdf5_velocity)
 lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble border_normal_space
-  volume_correction_weights weight relaxation_slide collapse_diagnosis mass_round_off auto_solver)
+  volume_correction_weights weight relaxation_slide collapse_diagnosis mass_round_off auto_solver double_bubble_merge)
+lamella_test_program(test_remesh transfer_sampling liquid_through_edits ten_bubbles_plateau)
+# The authors' mesh lives beside the checkout (../shared/meshes); where it is
+# missing the case says so and CTest counts it as skipped, not passed.
+set_tests_properties(test_remesh.ten_bubbles_plateau PROPERTIES SKIP_RETURN_CODE 77)
 
 # Every program (the application, the benchmarks, the test runners, the fuzz
 # replays) prints usage for --help and refuses an unknown or incomplete
@@ -85,7 +89,7 @@ lamella_test_program(test_motion catenoid oscillation stability_limit volume_and
 # (test_fem.debug is test_fem's source again, and 4 s per start under ASan.)
 set(LAMELLA_PROGRAMS lamella lamella-benchmark lamella-flow-benchmark lamella-foam-benchmark
   lamella-motion-benchmark lamella-long-run test_fem test_waves test_flow test_advection test_foam
-  test_output test_motion test_restart test_interference_colour test_render
+  test_output test_motion test_remesh test_restart test_interference_colour test_render
   fuzz_replay_obj fuzz_replay_gmsh fuzz_replay_parameters fuzz_replay_face_labels)
 list(TRANSFORM LAMELLA_PROGRAMS REPLACE "(.+)" "$<TARGET_FILE:\\1>")
 add_test(NAME program_arguments

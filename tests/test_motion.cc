@@ -16,6 +16,8 @@
 #include <lamella/physics/normal_motion.h>
 #include <lamella/physics/surface_motion.h>
 
+#include <lamella/remesh/remesher.h>
+
 #include "test_support.h"
 
 #include <algorithm>
@@ -629,6 +631,58 @@ namespace
   /// and restores it per component), so from the uniform 500 nm each film
   /// thins or thickens by its area change, which from the flat-middle start
   /// is a few per cent.
+  /// The relaxed double bubble's shape: spheres fitted to its films, the
+  /// relation 1/r3 = 1/r2 - 1/r1 (relative error), the worst angle between
+  /// the films along the ring (deg from 120) and the fitted radii against
+  /// the exact standard double bubble of air volumes @p V.
+  struct DoubleBubbleShape
+  {
+    SphereFit f1, f2, f3;
+    double    relation_error = 0, angle_error = 0, radius_error = 0, curvature = 0;
+  };
+
+  DoubleBubbleShape double_bubble_shape(const SurfaceMesh &mesh, const std::vector<double> &V)
+  {
+    DoubleBubbleShape shape;
+    const auto        exact = standard_double_bubble(V[1], V[2]);
+    const SphereFit   f1 = fit_film(mesh, {{0, 1}}), f2 = fit_film(mesh, {{0, 2}}), f3 = fit_film(mesh, {{1, 2}});
+    shape.f1 = f1;
+    shape.f2 = f2;
+    shape.f3 = f3;
+    for (unsigned int f = 0; f < 3; ++f)
+      shape.radius_error = std::max(shape.radius_error, std::abs((f == 0 ? f1 : f == 1 ? f2 : f3).radius / exact[f] - 1));
+    shape.curvature      = 1 / f2.radius - 1 / f1.radius;
+    shape.relation_error = std::abs(1 / f3.radius - shape.curvature) / shape.curvature;
+    // The ring where the outer spheres meet.
+    const double               d = f1.center.distance(f2.center);
+    const dealii::Tensor<1, 3> n = (f2.center - f1.center) / d;
+    const double t = (d * d + f1.radius * f1.radius - f2.radius * f2.radius) / (2 * d);
+    const double ring = std::sqrt(f1.radius * f1.radius - t * t);
+    dealii::Tensor<1, 3> u = dealii::cross_product_3d(n, dealii::Tensor<1, 3>({0, 0, 1}));
+    if (u.norm() < 1e-6)
+      u = dealii::cross_product_3d(n, dealii::Tensor<1, 3>({0, 1, 0}));
+    u /= u.norm();
+    for (unsigned int k = 0; k < 8; ++k)
+      {
+        const dealii::Tensor<1, 3> radial = std::cos(k * M_PI / 4) * u +
+                                            std::sin(k * M_PI / 4) * dealii::cross_product_3d(n, u);
+        const dealii::Point<3>     P = f1.center + t * n + ring * radial;
+        const dealii::Tensor<1, 3> along = dealii::cross_product_3d(n, radial);
+        std::array<dealii::Tensor<1, 3>, 3> tangent;
+        for (unsigned int f = 0; f < 3; ++f)
+          {
+            const SphereFit     &fit    = f == 0 ? f1 : f == 1 ? f2 : f3;
+            dealii::Tensor<1, 3> normal = (P - fit.center) / (P - fit.center).norm();
+            dealii::Tensor<1, 3> w      = fit.centroid - P;
+            w -= (w * normal) * normal + (w * along) * along;
+            tangent[f] = w / w.norm();
+          }
+        for (unsigned int a = 0; a < 3; ++a)
+          shape.angle_error = std::max(shape.angle_error, std::abs(std::acos(tangent[a] * tangent[(a + 1) % 3]) * 180 / M_PI - 120));
+      }
+    return shape;
+  }
+
   void double_bubble()
   {
     std::vector<double> h, relation_error, angle_error, radius_error, thickness_low, thickness_high, liquid_error,
@@ -645,10 +699,9 @@ namespace
           start[f] = film_area_and_liquid(sim.state(), films[f]);
         const RunSummary s     = sim.run();
         const auto      &mesh  = sim.state().mesh;
-        const SphereFit  f1 = fit_film(mesh, {{0, 1}}), f2 = fit_film(mesh, {{0, 2}}), f3 = fit_film(mesh, {{1, 2}});
-        double           worst_radius = 0;
-        for (unsigned int f = 0; f < 3; ++f)
-          worst_radius = std::max(worst_radius, std::abs((f == 0 ? f1 : f == 1 ? f2 : f3).radius / exact[f] - 1));
+        const DoubleBubbleShape shape = double_bubble_shape(mesh, V);
+        const SphereFit &f1 = shape.f1, &f2 = shape.f2, &f3 = shape.f3;
+        const double     worst_radius = shape.radius_error, curvature = shape.curvature, worst = shape.angle_error;
         radius_error.push_back(worst_radius);
         // Each film's area change, and its liquid.
         double stretch = 0, liquid = 0;
@@ -662,36 +715,7 @@ namespace
         area_change.push_back(stretch);
         thickness_low.push_back(s.final.min_thickness_nm);
         thickness_high.push_back(s.final.max_thickness_nm);
-        const double     curvature = 1 / f2.radius - 1 / f1.radius;
-        relation_error.push_back(std::abs(1 / f3.radius - curvature) / curvature);
-        // The ring where the outer spheres meet.
-        const double               d = f1.center.distance(f2.center);
-        const dealii::Tensor<1, 3> n = (f2.center - f1.center) / d;
-        const double t = (d * d + f1.radius * f1.radius - f2.radius * f2.radius) / (2 * d);
-        const double ring = std::sqrt(f1.radius * f1.radius - t * t);
-        dealii::Tensor<1, 3> u = dealii::cross_product_3d(n, dealii::Tensor<1, 3>({0, 0, 1}));
-        if (u.norm() < 1e-6)
-          u = dealii::cross_product_3d(n, dealii::Tensor<1, 3>({0, 1, 0}));
-        u /= u.norm();
-        double worst = 0;
-        for (unsigned int k = 0; k < 8; ++k)
-          {
-            const dealii::Tensor<1, 3> radial = std::cos(k * M_PI / 4) * u +
-                                                std::sin(k * M_PI / 4) * dealii::cross_product_3d(n, u);
-            const dealii::Point<3>     P = f1.center + t * n + ring * radial;
-            const dealii::Tensor<1, 3> along = dealii::cross_product_3d(n, radial);
-            std::array<dealii::Tensor<1, 3>, 3> tangent;
-            for (unsigned int f = 0; f < 3; ++f)
-              {
-                const SphereFit     &fit    = f == 0 ? f1 : f == 1 ? f2 : f3;
-                dealii::Tensor<1, 3> normal = (P - fit.center) / (P - fit.center).norm();
-                dealii::Tensor<1, 3> w      = fit.centroid - P;
-                w -= (w * normal) * normal + (w * along) * along;
-                tangent[f] = w / w.norm();
-              }
-            for (unsigned int a = 0; a < 3; ++a)
-              worst = std::max(worst, std::abs(std::acos(tangent[a] * tangent[(a + 1) % 3]) * 180 / M_PI - 120));
-          }
+        relation_error.push_back(shape.relation_error);
         angle_error.push_back(worst);
         h.push_back(0.003 / size);
         std::cout << "  mesh size " << size << " (" << mesh.n_vertices() << " vertices): r1 = " << f1.radius
@@ -738,6 +762,58 @@ namespace
           std::min(thickness_low[0], thickness_low[1]) > 460 && std::max(thickness_high[0], thickness_high[1]) < 540,
           text(std::min(thickness_low[0], thickness_low[1])) + " .. " +
             text(std::max(thickness_high[0], thickness_high[1])) + " nm (expected within 460 .. 540)");
+  }
+
+  /// The 180-degree start (two fused spheres, the overlap given to the
+  /// smaller): without remeshing the motion stops at the quality limit
+  /// within the first steps; with the 'remesh' stage it relaxes to the
+  /// standard double bubble, each bubble keeping its air and the foam its
+  /// liquid through every remesh.
+  void double_bubble_merge()
+  {
+    const std::string scene = source_dir + "/prm/double_bubble_merge.prm";
+    {
+      Simulation sim(scene, quiet({"Simulation/Stages=normal motion", "Normal motion/Tangential relaxation=0.05",
+                                   "Images/Interval=0"}));
+      bool stopped = false;
+      try
+        {
+          sim.run();
+        }
+      catch (const NumericalBreakdown &e)
+        {
+          stopped = std::string(e.what()).find("quality") != std::string::npos;
+          std::cout << "  without remeshing: " << e.what() << "\n";
+        }
+      check("double bubble from 180 degrees, no remeshing: stops at the quality limit", stopped,
+            sim.state().step, "a stop naming the mesh quality");
+    }
+    Simulation sim(scene, quiet({"Images/Interval=0", "Output/Diagnostics interval=1"}));
+    const auto V     = enclosed_volumes(sim.state().mesh);
+    const auto start = double_bubble_shape(sim.state().mesh, V);
+    unsigned int edits = 0, t1 = 0;
+    double       worst_volume = 0, worst_mass = 0, q_min = 1;
+    sim.observe_steps([&](const FilmState &state) {
+      edits += state.report.remesh_edits;
+      t1 += state.report.t1_events;
+      q_min = std::min(q_min, worst_quality(state.mesh));
+    });
+    const RunSummary s = sim.run();
+    worst_volume       = s.final.volume_drift;
+    worst_mass         = s.final.mass_drift;
+    const auto shape   = double_bubble_shape(sim.state().mesh, V);
+    std::cout << "  start: films within " << start.angle_error << " deg of 120; end after " << edits
+              << " remesh edits: r1 = " << shape.f1.radius << ", r2 = " << shape.f2.radius << ", r3 = " << shape.f3.radius
+              << ", relation error " << shape.relation_error << ", angles within " << shape.angle_error
+              << " deg, radii vs exact " << shape.radius_error << ", worst quality seen " << q_min << "\n";
+    check("double bubble merge: the start is far from 120 degrees", start.angle_error > 30, start.angle_error, "> 30 deg");
+    check("double bubble merge: remeshed on the way", edits > 100, edits, "> 100 edits");
+    check("double bubble merge: no T1 (a double bubble has none)", t1 == 0, t1, "0");
+    check("double bubble merge: 1/r3 = 1/r_small - 1/r_large within 1 %", shape.relation_error < 1e-2,
+          shape.relation_error, "< 1e-2");
+    check("double bubble merge: films at 120 degrees within 1 degree", shape.angle_error < 1, shape.angle_error, "< 1 deg");
+    check("double bubble merge: air volumes through every remesh", worst_volume < 1e-10, worst_volume, "< 1e-10");
+    check("double bubble merge: liquid through every remesh", worst_mass < 1e-13, worst_mass, "< 1e-13");
   }
 
   /// A vertex on a Plateau border moves in the plane normal to the border
@@ -1222,5 +1298,6 @@ int main(int argc, char **argv)
                                 {"border_normal_space", border_normal_space},
                                 {"volume_correction_weights", volume_correction_weights}, {"weight", weight},
                                 {"relaxation_slide", relaxation_slide}, {"collapse_diagnosis", collapse_diagnosis},
-                                {"mass_round_off", mass_round_off}, {"auto_solver", auto_solver}});
+                                {"mass_round_off", mass_round_off}, {"auto_solver", auto_solver},
+                                {"double_bubble_merge", double_bubble_merge}});
 }

@@ -20,9 +20,11 @@
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 namespace lamella
@@ -289,10 +291,29 @@ namespace lamella
         film.normal_velocity = checkpoint->film.normal_velocity;
         film.time            = checkpoint->film.time;
       }
-    for (auto &stage : stages)
+    {
+      // A remesh before the first step must come before the stages that
+      // move the surface: they restore the air volumes it changes.
+      const auto at = [&](const char *name) {
+        return std::find(stage_names.begin(), stage_names.end(), name) - stage_names.begin();
+      };
+      if (at("remesh") < long(stage_names.size()) && at("normal motion") < at("remesh"))
+        {
+          Subsection s(prm, "Simulation");
+          prm.fail("Stages", "'remesh' must be listed before 'normal motion' (the air volumes a remesh "
+                             "changes are restored by the motion in the same step)");
+        }
+    }
+    for (unsigned int k = 0; k < stages.size(); ++k)
       try
         {
-          stage->initialize(film, dt);
+          const unsigned int topology = film.topology_version;
+          stages[k]->initialize(film, dt);
+          // A stage that improved the input mesh: the ones before it start again on it.
+          if (film.topology_version != topology)
+            for (unsigned int j = 0; j < k; ++j)
+              stages[j]->initialize(film, dt);
+          film.retired_fem.reset();
         }
       catch (const UnstableTimeStep &e)
         {
@@ -303,6 +324,33 @@ namespace lamella
     // in the checkpointed fields already.
     if (checkpoint)
       restore(*checkpoint);
+  }
+
+  void Simulation::rebuild_stages(unsigned int changed_by)
+  {
+    // As a resumed run starts: every other stage made anew from the scene
+    // and initialised on the new mesh, its carried state and the fields put
+    // back (a stage's own start-up does not touch a running film).
+    const Vector               thickness = film.thickness, rate = film.thickness_rate, pressure = film.pressure;
+    const std::vector<Tangent> velocity = film.velocity, normal_velocity = film.normal_velocity;
+    const std::vector<double>  air      = film.air_volume_target;
+    for (unsigned int k = 0; k < stages.size(); ++k)
+      {
+        if (k == changed_by)
+          continue;
+        const auto carried = stages[k]->carried_state();
+        stages[k]          = Registry<Stage>::create(stage_names[k]);
+        stages[k]->parse_parameters(prm);
+        stages[k]->initialize(film, dt);
+        stages[k]->restore_carried_state(carried);
+      }
+    film.thickness      = thickness;
+    film.thickness_rate = rate;
+    film.pressure       = pressure;
+    film.velocity       = velocity;
+    if (!normal_velocity.empty())
+      film.normal_velocity = normal_velocity;
+    film.air_volume_target = air;
   }
 
   void Simulation::restore(Checkpoint &c)
@@ -601,7 +649,8 @@ namespace lamella
         for (unsigned int n = film.step + 1; n <= steps; ++n)
           {
             film.report = StepReport();
-            const StepStart start(film);
+            std::optional<StepStart> start;
+            start.emplace(film);
             std::string     failure;
             bool            out_of_range = false, evaporated = false;
             for (unsigned int k = 0; k < stages.size() && failure.empty(); ++k)
@@ -609,9 +658,19 @@ namespace lamella
                 dealii::TimerOutput::Scope scope(timer, stage_names[k]);
                 try
                   {
+                    const unsigned int topology = film.topology_version;
                     stages[k]->advance(film, dt);
                     failure      = blow_up(stage_names[k]);
                     out_of_range = !failure.empty();
+                    if (failure.empty() && film.topology_version != topology)
+                      {
+                        // A new mesh (remeshing): the step goes on from it.
+                        rebuild_stages(k);
+                        diagnostics.follow(film);
+                        fields.mesh_changed();
+                        film.retired_fem.reset();
+                        start.emplace(film);
+                      }
                   }
                 catch (const NumericalBreakdown &e)
                   {
@@ -625,7 +684,7 @@ namespace lamella
               }
             if (!failure.empty())
               {
-                start.restore(film);
+                start->restore(film);
                 // The stages explain a blow-up from the state before it: a
                 // stability limit, a Courant or Mach number.
                 if (out_of_range)

@@ -2,6 +2,7 @@
 #include <lamella/io/atomic_file.h>
 #include <lamella/io/diagnostics.h>
 #include <lamella/io/digest.h>
+#include <lamella/mesh/junction_graph.h>
 #include <lamella/mesh/region_labels.h>
 #include <lamella/physics/film_forces.h>
 #include <lamella/physics/thickness_waves.h>
@@ -34,6 +35,14 @@ namespace lamella
     initial_mass = std::move(initial_masses);
   }
 
+  void Diagnostics::follow(const FilmState &state)
+  {
+    std::vector<unsigned int> component(state.mesh.n_vertices());
+    for (unsigned int v = 0; v < component.size(); ++v)
+      component[v] = vertex_component[state.vertex_origin[v]];
+    vertex_component = std::move(component);
+  }
+
   DiagnosticsRow Diagnostics::measure(const FilmState &state, dealii::Function<3> *exact) const
   {
     DiagnosticsRow row;
@@ -54,6 +63,14 @@ namespace lamella
     row.solver_iterations = state.report.solver_iterations;
     row.solver_residual   = state.report.solver_residual;
     row.mass_fixup        = state.report.mass_fixup;
+    row.remesh_edits      = state.report.remesh_edits;
+    row.t1_events         = state.report.t1_events;
+    if (state.mesh.labelled())
+      {
+        const auto plateau     = count_plateau(state.mesh);
+        row.borders_not_three  = plateau.borders_other;
+        row.junctions_not_four = plateau.junctions_other;
+      }
     for (const auto &u : state.velocity)
       row.max_speed = std::max(row.max_speed, u.norm());
     for (const auto &v : state.normal_velocity)
@@ -80,7 +97,7 @@ namespace lamella
     const char *csv_header = "step,time,mass_kg,relative_mass_drift,min_thickness_nm,"
                              "max_thickness_nm,wave_energy,max_speed,l2_error_nm,"
                              "solver_iterations,solver_residual,mass_fixup,air_volume_drift,"
-                             "max_normal_speed\n";
+                             "max_normal_speed,remesh_edits,t1_events,borders_not_three,junctions_not_four\n";
   }
 
   void Diagnostics::open_csv(const std::string &file_name)
@@ -147,7 +164,8 @@ namespace lamella
     if (r.l2_error_nm >= 0)
       row << r.l2_error_nm;
     row << ',' << r.solver_iterations << ',' << r.solver_residual << ',' << r.mass_fixup << ','
-        << r.volume_drift << ',' << r.max_normal_speed << '\n';
+        << r.volume_drift << ',' << r.max_normal_speed << ',' << r.remesh_edits << ',' << r.t1_events << ','
+        << r.borders_not_three << ',' << r.junctions_not_four << '\n';
     // Flushed: a killed run keeps every row it made.
     const std::string line = row.str();
     errno                  = 0;

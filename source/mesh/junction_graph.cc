@@ -87,4 +87,27 @@ namespace lamella
         border_edges[b].border = i;
       }
   }
+
+  PlateauCounts count_plateau(const SurfaceMesh &mesh)
+  {
+    const EdgeIncidence       edges(mesh);
+    std::vector<unsigned int> borders(mesh.n_vertices(), 0);
+    std::vector<char>         on_wire(mesh.n_vertices(), 0);
+    PlateauCounts             counts;
+    for (unsigned int e = 0; e < edges.n_edges(); ++e)
+      {
+        const unsigned int valence = edges.valence(e);
+        if (valence == 1)
+          on_wire[edges.vertices[e][0]] = on_wire[edges.vertices[e][1]] = 1;
+        if (valence < 3)
+          continue;
+        (valence == 3 ? counts.borders_three : counts.borders_other) += 1;
+        ++borders[edges.vertices[e][0]];
+        ++borders[edges.vertices[e][1]];
+      }
+    for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+      if (!on_wire[v] && borders[v] > 0 && borders[v] != 2)
+        (borders[v] == 4 ? counts.junctions_four : counts.junctions_other) += 1;
+    return counts;
+  }
 } // namespace lamella

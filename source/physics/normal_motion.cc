@@ -58,7 +58,7 @@ namespace lamella
                       "stretched. 0: none.");
     prm.declare_entry("Minimum quality", "0.05", Patterns::Double(0, 1),
                       "The run stops when a triangle's shape quality (4 sqrt(3) area / sum of squared "
-                      "edges, 1 equilateral) falls below this (remeshing is not implemented yet). An input "
+                      "edges, 1 equilateral) falls below this (the 'remesh' stage keeps it above). An input "
                       "mesh already below it is refused at start-up unless Tangential relaxation may "
                       "even it out.");
     prm.leave_subsection();
@@ -171,7 +171,8 @@ namespace lamella
           if (q < triangle_quality(state.mesh, worst))
             worst = t;
         }
-    if (below > 0 && !(relaxation > 0))
+    // Only the input is refused: a mesh a remesh made mid-run is the run's.
+    if (below > 0 && !(relaxation > 0) && state.step == 0)
       {
         const auto            &v = state.mesh.triangles[worst];
         const dealii::Point<3> c((state.mesh.vertices[v[0]] + state.mesh.vertices[v[1]] + state.mesh.vertices[v[2]]) / 3.);
@@ -179,7 +180,7 @@ namespace lamella
         msg << origin["Minimum quality"] << ": the input mesh is below it before anything moved: " << below << " of "
             << state.mesh.n_triangles() << " triangles, the worst triangle " << worst + 1 << " at (" << c[0] << ", "
             << c[1] << ", " << c[2] << ") with shape quality " << triangle_quality(state.mesh, worst)
-            << " (remeshing is not implemented yet): give a more regular mesh, Tangential relaxation to even it "
+            << ": list the 'remesh' stage (Remeshing/Improve input mesh), give a more regular mesh, Tangential relaxation to even it "
                "out, or a lower Minimum quality";
         throw InputError(msg.str());
       }
@@ -390,9 +391,9 @@ namespace lamella
         if (const auto input = input_below.find(where); input != input_below.end())
           msg << ": it was " << input->second << " in the input mesh (" << input_below.size()
               << " triangles were below) and Tangential relaxation has not lifted it; give a more regular "
-                 "mesh or a lower Minimum quality (remeshing is not implemented yet)";
+                 "mesh, the 'remesh' stage or a lower Minimum quality";
         else
-          msg << " (the surface deformed more than its mesh can follow; remeshing is not implemented yet: try "
+          msg << " (the surface deformed more than its mesh can follow: list the 'remesh' stage, or try "
                  "Normal motion/Tangential relaxation or a finer mesh)";
         throw NumericalBreakdown(msg.str());
       }

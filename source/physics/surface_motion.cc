@@ -338,7 +338,7 @@ namespace lamella
         << " x the mean), worst shape quality of its triangles " << quality << ", normal speed " << speed
         << " m/s (" << speed * dt / edge << " of its shortest edge per step)";
     if (quality < 0.05)
-      msg << ": a triangle collapsed under the motion (remeshing is not implemented yet: try Normal "
+      msg << ": a triangle collapsed under the motion (list the 'remesh' stage, or try Normal "
              "motion/Tangential relaxation, a finer mesh or a smaller step)";
     return msg.str();
   }

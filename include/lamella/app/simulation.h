@@ -94,6 +94,8 @@ namespace lamella
     /// when resuming, else from the scene.
     void set_up(Checkpoint *checkpoint);
     void restore(Checkpoint &checkpoint);
+    /// After stage @p changed_by changed the mesh: every other stage anew.
+    void rebuild_stages(unsigned int changed_by);
     /// Parses the initial and analytic fields; evaluates the initial ones
     /// on the mesh when @p evaluate (not when resuming).
     void setup_initial_fields(Parameters &prm, bool evaluate);

@@ -33,6 +33,11 @@ namespace lamella
     /// (Lagrangian) vertex speed [m/s].
     double       volume_drift      = 0;
     double       max_normal_speed  = 0;
+    /// Remeshing: edits and T1 pops in the step (StepReport), and Plateau's
+    /// laws counted on a foam: border edges without three films, junction
+    /// points without four borders (0 where the laws hold).
+    unsigned int remesh_edits = 0, t1_events = 0;
+    unsigned int borders_not_three = 0, junctions_not_four = 0;
   };
 
   /// Film mass per connected component (the quantity the physics must
@@ -50,6 +55,9 @@ namespace lamella
     DiagnosticsRow measure(const FilmState &state, dealii::Function<3> *exact) const;
 
     unsigned int n_components() const { return initial_mass.size(); }
+    /// After a change of the mesh (state.topology_version): each vertex
+    /// takes the component of the vertex it came from (state.vertex_origin).
+    void follow(const FilmState &state);
     const std::vector<double> &initial_masses() const { return initial_mass; }
 
     /// Starts diagnostics.csv with its header. Rows are flushed as they are

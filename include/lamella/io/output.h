@@ -58,6 +58,10 @@ namespace lamella
     /// indices to list just its records, then numbers on from its count.
     void continue_series(const FieldSeries &series);
 
+    /// The mesh changed (remeshing): what was built on the old one goes
+    /// (call while the old triangulation still exists).
+    void mesh_changed() { colour_dofs.reset(); }
+
   private:
     void write_indices() const;
 

@@ -37,4 +37,13 @@ namespace lamella
     explicit JunctionGraph(const SurfaceMesh &mesh);
     unsigned int n_films() const { return film_regions.size(); }
   };
+
+  /// Plateau's laws, counted: border edges by their number of films, and
+  /// junction points (off wires) by their number of border edges.
+  struct PlateauCounts
+  {
+    unsigned int borders_three = 0, borders_other = 0;
+    unsigned int junctions_four = 0, junctions_other = 0;
+  };
+  PlateauCounts count_plateau(const SurfaceMesh &mesh);
 } // namespace lamella

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <vector>
 
 namespace lamella
 {
@@ -28,6 +29,9 @@ namespace lamella
     unsigned int solver_iterations = 0;
     double       solver_residual   = 0;
     double       mass_fixup        = 0;
+    /// Remeshing's edits (splits, collapses, flips) and T1 pops this step.
+    unsigned int remesh_edits      = 0;
+    unsigned int t1_events         = 0;
 
     void add_solve(unsigned int iterations, double relative_residual)
     {
@@ -56,6 +60,15 @@ namespace lamella
     /// Counts the moves of the vertices: a stage that keeps geometry
     /// (factorisations, tracer frames) refreshes it when this changes.
     unsigned int         geometry_version = 0;
+    /// Counts changes of the mesh's connectivity (remeshing, T1): the time
+    /// loop then rebuilds every stage from this state. vertex_origin gives,
+    /// for each vertex after the last change, a vertex of the mesh before
+    /// it in the same connected component (bookkeeping per component).
+    unsigned int              topology_version = 0;
+    std::vector<unsigned int> vertex_origin;
+    /// The FEM of the mesh before the last change, kept alive until the
+    /// time loop has let go of everything built on it (stages, writers).
+    std::unique_ptr<SurfaceFEM> retired_fem;
     double       time = 0;
     unsigned int step = 0;
     StepReport   report; ///< of the last step; reset by the time loop

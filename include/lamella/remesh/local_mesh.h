@@ -1,0 +1,127 @@
+#pragma once
+
+#include <lamella/physics/film_state.h>
+
+#include <array>
+#include <vector>
+
+namespace lamella
+{
+  /// The labelled mesh of a FilmState opened for local edits (edge split,
+  /// collapse, flip, the T1 pop), with the fields that live on it: each
+  /// vertex keeps its P1 values (h, dh/dt, P) and normal velocity, each
+  /// triangle its regions and P0 velocity. Removed parts are only marked;
+  /// write() compacts. Every edit keeps Plateau's structure: a film edge
+  /// stays in its film, a border edge keeps all the films on it, wires and
+  /// junction points stay where they are.
+  ///
+  /// The values an edit gives a vertex are samples of the old P1 field at
+  /// its new place (the middle of a split edge, the kept end of a collapse),
+  /// so no edit makes a new extremum; the liquid each component lost or
+  /// gained by the change of areas is put back by the caller.
+  class LocalMesh
+  {
+  public:
+    /// What a vertex may do: a film vertex moves anywhere on its film, a
+    /// border vertex along its Plateau border, a junction point (where
+    /// borders meet or end) and a wire vertex stay.
+    enum Kind : unsigned char
+    {
+      film,
+      border,
+      junction,
+      wire
+    };
+
+    explicit LocalMesh(const FilmState &state);
+
+    unsigned int n_vertices() const { return x.size(); }
+    unsigned int n_triangles() const { return triangles.size(); }
+    bool         alive(unsigned int t) const { return triangle_alive[t]; }
+    bool         vertex_alive(unsigned int v) const { return !star[v].empty(); }
+
+    /// The live triangles on edge (a, b).
+    std::vector<unsigned int> edge_triangles(unsigned int a, unsigned int b) const;
+    /// The vertices joined to @p a by an edge.
+    std::vector<unsigned int> neighbours(unsigned int a) const;
+    double                    length(unsigned int a, unsigned int b) const { return x[a].distance(x[b]); }
+    double                    quality(unsigned int t) const;
+    Tangent                   normal(unsigned int t) const; ///< unit, from the vertex order
+    /// The vertex of triangle t that is not a or b.
+    unsigned int third(unsigned int t, unsigned int a, unsigned int b) const;
+    /// Angle in [0, 2 pi) of triangle t about the unit axis @p e of edge
+    /// (a, b), from @p reference (perpendicular to e); @p normal_ccw: its
+    /// normal turns counter-clockwise (its front region is on that side).
+    double angle_about(unsigned int t, unsigned int a, unsigned int b, const Tangent &e, const Tangent &reference,
+                       bool &normal_ccw) const;
+    /// The triangles around edge (a, b), in their order about it, agree on
+    /// the regions between them (what validate_and_orient checks): an edit
+    /// that moved a film past another at a border breaks it.
+    bool regions_agree(unsigned int a, unsigned int b) const;
+
+    /// Splits edge (a, b) at its middle, every triangle on it in two (so a
+    /// Plateau border splits with all its films). Wire edges are never
+    /// split. Returns the new vertex or invalid_unsigned_int.
+    unsigned int split(unsigned int a, unsigned int b);
+    /// Removes vertex @p a into @p b if the result is a valid labelled mesh
+    /// (see can_collapse) of quality at least @p min_quality where it was
+    /// worse before; @p max_length bounds the edges it makes.
+    bool collapse(unsigned int a, unsigned int b, double min_quality, double max_length);
+    /// T1, the direction that removes a film where it is thinner than a
+    /// threshold: joins two vertices of its Plateau borders (or junction
+    /// points) across the film. Where it zips along, two borders become
+    /// one edge of four films, which pop_four_film_edges() then resolves.
+    bool zip(unsigned int a, unsigned int b, double min_quality, double max_length);
+    /// Flips a film edge (two triangles of one film) if that raises the
+    /// worse triangle's quality and the film is flat there within
+    /// @p min_normal_dot (cosine of the dihedral angle).
+    bool flip(unsigned int a, unsigned int b, double min_normal_dot);
+
+    /// Writes the edited mesh and fields into @p state (compacted, live
+    /// vertices and triangles in their order) and for each new vertex a
+    /// vertex it came from (state.vertex_origin). The caller rebuilds fem.
+    void write(FilmState &state) const;
+
+    /// Live triangles only (the remesher's loops).
+    std::vector<std::array<unsigned int, 3>> triangles;
+    std::vector<std::array<int, 2>>          regions;
+    std::vector<dealii::Point<3>>            x;
+    std::vector<Kind>                        kind;
+    /// Per vertex: h, dh/dt and (if the state has one) P.
+    std::vector<std::vector<double>> vertex_fields;
+    std::vector<Tangent>             normal_velocity; ///< per vertex, or empty
+    std::vector<Tangent>             velocity;        ///< per triangle
+    std::vector<unsigned int>        origin;          ///< per vertex: the old vertex it came from
+
+    /// Adds a vertex with the fields of @p like (the T1 pop's copies).
+    unsigned int add_vertex(const dealii::Point<3> &p, unsigned int like, Kind k);
+    /// Adds a triangle (its regions and velocity given) / re-points one.
+    unsigned int add_triangle(const std::array<unsigned int, 3> &v, const std::array<int, 2> &r, const Tangent &u);
+    void         set_triangle(unsigned int t, const std::array<unsigned int, 3> &v);
+    void         remove_triangle(unsigned int t);
+    /// Kinds from the edge valences (after a pop changed the structure).
+    void         classify();
+
+    /// regions_agree() on every edge of the triangles at v.
+    bool   star_agrees(unsigned int v) const;
+    /// The worst shape quality of the triangles at v.
+    double worst_quality_at(unsigned int v) const;
+
+  private:
+    bool can_collapse(unsigned int a, unsigned int b, const dealii::Point<3> &p, double min_quality,
+                      double max_length, bool zip) const;
+    /// Removes a into b (at their middle if @p middle), if can_collapse().
+    bool merge(unsigned int a, unsigned int b, bool middle, double min_quality, double max_length, bool zip);
+    /// Kind of one vertex from its edges' valences (after a zip).
+    void classify_vertex(unsigned int v);
+
+    std::vector<SurfaceMesh::WireEdge>       wire_edges;
+    dealii::types::boundary_id               default_wire_id;
+    bool                                     labelled;
+    std::vector<char>                        triangle_alive;
+    std::vector<std::vector<unsigned int>>   star; ///< live triangles per vertex
+  };
+
+  /// Shape quality 4 sqrt(3) |T| / sum of squared edges of a triangle.
+  double shape_quality(const dealii::Point<3> &a, const dealii::Point<3> &b, const dealii::Point<3> &c);
+} // namespace lamella

@@ -1,0 +1,65 @@
+#pragma once
+
+#include <lamella/physics/film_state.h>
+
+#include <string>
+#include <vector>
+
+namespace lamella
+{
+  /// How the labelled mesh is kept even (edge lengths relative to the target
+  /// L: split above split_above L, collapse below collapse_below L, as in
+  /// isotropic remeshing).
+  struct RemeshSettings
+  {
+    double       target_length  = 0; ///< L [m]
+    double       split_above    = 4. / 3;
+    double       collapse_below = 4. / 5;
+    /// A collapse may not leave a triangle below this quality where it was better.
+    double       collapse_quality = 0.2;
+    /// Cosine of the largest dihedral angle across a film edge that is flipped.
+    double       flip_normal_dot = 0.94;
+    double       smoothing       = 0.5; ///< tangential relaxation fraction per pass
+    unsigned int passes          = 2;
+    /// Adaptivity: finer where the film bends (an edge turns the normal by
+    /// at most curvature_angle), between min_length and max_length [m].
+    bool         adaptive        = false;
+    double       curvature_angle = 0.2;
+    double       min_length = 0, max_length = 0;
+    /// T1 both ways: films thinner than t1_length [m] are zipped shut
+    /// across (two borders become an edge of four films), and edges where
+    /// four films meet pop apart by pop_separation [m] on each side into a
+    /// new film (2 pop_separation > t1_length: it is not zipped back).
+    bool         t1             = false;
+    double       t1_length      = 0;
+    double       pop_separation = 0;
+  };
+
+  /// What one remesh did, and what it cost.
+  struct RemeshReport
+  {
+    unsigned int splits = 0, collapses = 0, flips = 0, zips = 0, pops = 0;
+    double       worst_quality_before = 1, worst_quality_after = 1;
+    /// max over components |put-back factor - 1|: how much liquid the
+    /// edits themselves moved (the sampled fields' change of integral).
+    double       liquid_correction = 0;
+    double       seconds_edit = 0, seconds_rebuild = 0, seconds_transfer = 0;
+    bool         changed() const { return splits + collapses + flips + zips + pops > 0; }
+  };
+
+  /// Mean edge length of a mesh.
+  double mean_edge_length(const SurfaceMesh &mesh);
+  /// The worst triangle shape quality (1 equilateral).
+  double worst_quality(const SurfaceMesh &mesh);
+
+  /// Remeshes the film of @p state in place (splits, collapses, flips, then
+  /// a tangential smoothing that re-samples the film), rebuilds state.fem,
+  /// and puts back each connected component's liquid sum h_i A_i exactly
+  /// (one factor per component: uniform stays uniform). The P0 velocity
+  /// follows its triangle (a split's halves, a flip's area-weighted mean),
+  /// turned into the new plane; the normal velocity is carried per vertex.
+  /// With settings.t1 also the T1 transitions. Counts the change in
+  /// state.topology_version.
+  RemeshReport remesh(FilmState &state, const RemeshSettings &settings);
+
+} // namespace lamella

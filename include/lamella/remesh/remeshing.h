@@ -1,0 +1,44 @@
+#pragma once
+
+#include <lamella/physics/stage.h>
+#include <lamella/remesh/remesher.h>
+
+namespace lamella
+{
+  /// The "remesh" stage (subsection Remeshing): keeps the labelled mesh
+  /// even while the films move, and resolves edges where four films meet
+  /// (T1). Listed before the stages that move the surface, so that the air
+  /// volumes the remesh changes are restored in the same step. When it
+  /// changes the mesh, the time loop rebuilds every other stage from the
+  /// FilmState (state.topology_version). It can also improve the input
+  /// mesh before the first step.
+  class Remeshing : public Stage
+  {
+  public:
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void        parse_parameters(Parameters &prm) override;
+    void        initialize(FilmState &state, double dt) override;
+    void        advance(FilmState &state, double dt) override;
+    std::map<std::string, double> part_timings() const override { return seconds; }
+    /// The reference length (the input's mean edge) and the event count:
+    /// a resumed run must not take them from its remeshed mesh.
+    std::vector<double> carried_state() const override { return {reference_length, double(events)}; }
+    void restore_carried_state(const std::vector<double> &state) override;
+
+    /// What the last remesh did (tests, benchmarks).
+    const RemeshReport &last_report() const { return last; }
+    unsigned int        n_events() const { return events; }
+
+  private:
+    void run(FilmState &state, unsigned int passes, bool first);
+
+    RemeshSettings settings;
+    double         target = 1, reference_length = 0, pop_separation = 0.25, t1_length = 0.2;
+    std::string    unit = "mean edge";
+    unsigned int   interval = 1, input_passes = 4, events = 0;
+    double         minimum_quality = 0.3;
+    bool           improve_input = true, t1 = true, check_intersections = true;
+    RemeshReport   last;
+    std::map<std::string, double> seconds;
+  };
+} // namespace lamella

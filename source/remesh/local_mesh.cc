@@ -1,0 +1,531 @@
+#include <deal.II/base/exceptions.h>
+
+#include <lamella/remesh/local_mesh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+namespace lamella
+{
+  double shape_quality(const dealii::Point<3> &a, const dealii::Point<3> &b, const dealii::Point<3> &c)
+  {
+    const Tangent u = b - a, v = c - b, w = a - c;
+    const double  sum = u.norm_square() + v.norm_square() + w.norm_square();
+    return sum > 0 ? 2 * std::sqrt(3.) * dealii::cross_product_3d(u, -w).norm() / sum : 0;
+  }
+
+  LocalMesh::LocalMesh(const FilmState &state)
+    : triangles(state.mesh.triangles)
+    , x(state.mesh.vertices)
+    , normal_velocity(state.normal_velocity)
+    , velocity(state.velocity)
+    , wire_edges(state.mesh.wire_edges)
+    , default_wire_id(state.mesh.default_wire_id)
+    , labelled(state.mesh.labelled())
+    , triangle_alive(state.mesh.n_triangles(), 1)
+    , star(state.mesh.n_vertices())
+  {
+    const unsigned int n = x.size();
+    regions = labelled ? state.mesh.regions : std::vector<std::array<int, 2>>(triangles.size(), {{0, 0}});
+    const auto copy = [&](const Vector &field) { vertex_fields.emplace_back(field.begin(), field.end()); };
+    copy(state.thickness);
+    copy(state.thickness_rate);
+    if (state.pressure.size() == n)
+      copy(state.pressure);
+    for (unsigned int t = 0; t < triangles.size(); ++t)
+      for (const unsigned int v : triangles[t])
+        star[v].push_back(t);
+    origin.resize(n);
+    for (unsigned int i = 0; i < n; ++i)
+      origin[i] = i;
+    classify();
+  }
+
+  void LocalMesh::classify()
+  {
+    std::map<std::array<unsigned int, 2>, unsigned int> valence;
+    for (unsigned int t = 0; t < triangles.size(); ++t)
+      if (triangle_alive[t])
+        for (unsigned int k = 0; k < 3; ++k)
+          {
+            const unsigned int a = triangles[t][k], b = triangles[t][(k + 1) % 3];
+            ++valence[{{std::min(a, b), std::max(a, b)}}];
+          }
+    std::vector<unsigned int> borders(x.size(), 0), wires(x.size(), 0);
+    // A border vertex sits between two border edges of one valence (the same
+    // films); anything else where borders meet or end is a junction point.
+    std::vector<unsigned int> first_valence(x.size(), 0);
+    std::vector<char>         mixed(x.size(), 0);
+    for (const auto &[edge, count] : valence)
+      for (const unsigned int v : edge)
+        if (count == 1)
+          ++wires[v];
+        else if (count >= 3)
+          {
+            ++borders[v];
+            if (first_valence[v] == 0)
+              first_valence[v] = count;
+            else if (first_valence[v] != count)
+              mixed[v] = 1;
+          }
+    kind.assign(x.size(), film);
+    for (unsigned int v = 0; v < x.size(); ++v)
+      kind[v] = wires[v] > 0                     ? wire
+                : borders[v] == 0                ? film
+                : borders[v] == 2 && !mixed[v]   ? border
+                                                 : junction;
+  }
+
+  std::vector<unsigned int> LocalMesh::edge_triangles(unsigned int a, unsigned int b) const
+  {
+    std::vector<unsigned int> out;
+    for (const unsigned int t : star[a])
+      if (triangles[t][0] == b || triangles[t][1] == b || triangles[t][2] == b)
+        out.push_back(t);
+    return out;
+  }
+
+  std::vector<unsigned int> LocalMesh::neighbours(unsigned int a) const
+  {
+    std::vector<unsigned int> out;
+    for (const unsigned int t : star[a])
+      for (const unsigned int v : triangles[t])
+        if (v != a)
+          out.push_back(v);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  double LocalMesh::quality(unsigned int t) const
+  {
+    const auto &v = triangles[t];
+    return shape_quality(x[v[0]], x[v[1]], x[v[2]]);
+  }
+
+  Tangent LocalMesh::normal(unsigned int t) const
+  {
+    const auto &v = triangles[t];
+    Tangent     n = dealii::cross_product_3d(x[v[1]] - x[v[0]], x[v[2]] - x[v[0]]);
+    const double length = n.norm();
+    return length > 0 ? n / length : n;
+  }
+
+  unsigned int LocalMesh::third(unsigned int t, unsigned int a, unsigned int b) const
+  {
+    for (const unsigned int v : triangles[t])
+      if (v != a && v != b)
+        return v;
+    return a;
+  }
+
+  double LocalMesh::angle_about(unsigned int t, unsigned int a, unsigned int b, const Tangent &e,
+                                const Tangent &reference, bool &normal_ccw) const
+  {
+    Tangent r = x[third(t, a, b)] - x[a];
+    r -= (r * e) * e;
+    normal_ccw         = normal(t) * dealii::cross_product_3d(e, r) > 0;
+    const double angle = std::atan2(dealii::cross_product_3d(reference, r) * e, reference * r);
+    return angle < 0 ? angle + 2 * M_PI : angle;
+  }
+
+  bool LocalMesh::regions_agree(unsigned int a, unsigned int b) const
+  {
+    const auto on_edge = edge_triangles(a, b);
+    if (on_edge.size() < 2 || !labelled)
+      return true;
+    Tangent e = x[b] - x[a];
+    e /= e.norm();
+    Tangent reference = x[third(on_edge[0], a, b)] - x[a];
+    reference -= (reference * e) * e;
+    reference /= reference.norm();
+    // (angle, region on the counter-clockwise side, on the clockwise side)
+    std::vector<std::tuple<double, int, int>> order;
+    for (const unsigned int t : on_edge)
+      {
+        bool         ccw   = false;
+        const double angle = angle_about(t, a, b, e, reference, ccw);
+        order.emplace_back(angle, regions[t][ccw ? 1 : 0], regions[t][ccw ? 0 : 1]);
+      }
+    std::sort(order.begin(), order.end());
+    for (unsigned int k = 0; k < order.size(); ++k)
+      if (std::get<1>(order[k]) != std::get<2>(order[(k + 1) % order.size()]))
+        return false;
+    return true;
+  }
+
+  double LocalMesh::worst_quality_at(unsigned int v) const
+  {
+    double worst = 1;
+    for (const unsigned int t : star[v])
+      worst = std::min(worst, quality(t));
+    return worst;
+  }
+
+  bool LocalMesh::star_agrees(unsigned int v) const
+  {
+    for (const unsigned int t : star[v])
+      for (unsigned int k = 0; k < 3; ++k)
+        if (!regions_agree(triangles[t][k], triangles[t][(k + 1) % 3]))
+          return false;
+    return true;
+  }
+
+  unsigned int LocalMesh::add_vertex(const dealii::Point<3> &p, unsigned int like, Kind k)
+  {
+    x.push_back(p);
+    kind.push_back(k);
+    star.emplace_back();
+    origin.push_back(origin[like]);
+    for (auto &field : vertex_fields)
+      field.push_back(field[like]);
+    if (!normal_velocity.empty())
+      normal_velocity.push_back(normal_velocity[like]);
+    return x.size() - 1;
+  }
+
+  unsigned int LocalMesh::add_triangle(const std::array<unsigned int, 3> &v, const std::array<int, 2> &r,
+                                       const Tangent &u)
+  {
+    const unsigned int t = triangles.size();
+    triangles.push_back(v);
+    regions.push_back(r);
+    velocity.push_back(u);
+    triangle_alive.push_back(1);
+    for (const unsigned int i : v)
+      star[i].push_back(t);
+    return t;
+  }
+
+  void LocalMesh::set_triangle(unsigned int t, const std::array<unsigned int, 3> &v)
+  {
+    for (const unsigned int i : triangles[t])
+      star[i].erase(std::find(star[i].begin(), star[i].end(), t));
+    triangles[t] = v;
+    for (const unsigned int i : v)
+      star[i].push_back(t);
+  }
+
+  void LocalMesh::remove_triangle(unsigned int t)
+  {
+    for (const unsigned int i : triangles[t])
+      star[i].erase(std::find(star[i].begin(), star[i].end(), t));
+    triangle_alive[t] = 0;
+  }
+
+  unsigned int LocalMesh::split(unsigned int a, unsigned int b)
+  {
+    const auto on_edge = edge_triangles(a, b);
+    if (on_edge.size() < 2)
+      return dealii::numbers::invalid_unsigned_int; // a wire edge stays on its wire
+    const unsigned int m = add_vertex(dealii::Point<3>(0.5 * (x[a] + x[b])), a,
+                                      on_edge.size() == 2 ? film : border);
+    // The middle of the edge: the old P1 field's value there.
+    for (auto &field : vertex_fields)
+      field[m] = 0.5 * (field[a] + field[b]);
+    if (!normal_velocity.empty())
+      normal_velocity[m] = 0.5 * (normal_velocity[a] + normal_velocity[b]);
+    for (const unsigned int t : on_edge)
+      {
+        // (.., a, .., b, ..) in either order: the half at a keeps t, the
+        // half at b is new; both keep t's orientation, labels and velocity.
+        std::array<unsigned int, 3> near_a = triangles[t], near_b = triangles[t];
+        for (unsigned int k = 0; k < 3; ++k)
+          {
+            if (near_a[k] == b)
+              near_a[k] = m;
+            if (near_b[k] == a)
+              near_b[k] = m;
+          }
+        set_triangle(t, near_a);
+        add_triangle(near_b, regions[t], velocity[t]);
+      }
+    return m;
+  }
+
+  bool LocalMesh::can_collapse(unsigned int a, unsigned int b, const dealii::Point<3> &p, double min_quality,
+                               double max_length, bool zip) const
+  {
+    const auto on_edge = edge_triangles(a, b);
+    if (on_edge.size() < 2)
+      return false;
+    // Which vertex may go where: a film vertex anywhere in its film; a
+    // border vertex only along its border (the films on it go together)
+    // into a border or junction vertex. Junctions and wires never go,
+    // except in a zip (T1): two vertices of a film's borders, joined
+    // across it.
+    if (zip)
+      {
+        if (on_edge.size() != 2 || kind[a] == film || kind[b] == film || kind[a] == wire || kind[b] == wire)
+          return false;
+      }
+    else if (kind[a] == film)
+      {
+        if (on_edge.size() != 2)
+          return false;
+      }
+    else if (kind[a] == border)
+      {
+        if (on_edge.size() < 3 || (kind[b] != border && kind[b] != junction))
+          return false;
+      }
+    else
+      return false;
+    // Link condition: the vertices joined to both a and b are exactly the
+    // third vertices of the triangles on the edge (else the collapse pinches
+    // the surface or merges two films).
+    std::vector<unsigned int> third;
+    for (const unsigned int t : on_edge)
+      for (const unsigned int v : triangles[t])
+        if (v != a && v != b)
+          third.push_back(v);
+    std::sort(third.begin(), third.end());
+    if (std::adjacent_find(third.begin(), third.end()) != third.end())
+      return false;
+    const auto na = neighbours(a), nb = neighbours(b);
+    std::vector<unsigned int> common;
+    std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
+    if (common != third)
+      return false;
+    // A triangle on the edge whose other two edges are both Plateau borders
+    // (or wires) is a whole film corner: removing it would end a film
+    // (a zip does so on purpose: the two borders become one).
+    for (const unsigned int t : on_edge)
+      {
+        if (zip)
+          break;
+        unsigned int c = a;
+        for (const unsigned int v : triangles[t])
+          if (v != a && v != b)
+            c = v;
+        if (edge_triangles(a, c).size() != 2 && edge_triangles(b, c).size() != 2)
+          return false;
+      }
+    // The triangles that stay: no fold, no sliver worse than before, no
+    // overlong edge, no duplicate.
+    std::vector<std::array<unsigned int, 3>> made;
+    for (const unsigned int v : {a, b})
+      for (const unsigned int t : star[v])
+        {
+          if (std::find(on_edge.begin(), on_edge.end(), t) != on_edge.end())
+            continue;
+          std::array<dealii::Point<3>, 3> after;
+          std::array<unsigned int, 3>     ids = triangles[t];
+          for (unsigned int k = 0; k < 3; ++k)
+            {
+              if (ids[k] == a)
+                ids[k] = b;
+              after[k] = ids[k] == b ? p : x[ids[k]];
+            }
+          const Tangent n_after = dealii::cross_product_3d(after[1] - after[0], after[2] - after[0]);
+          if (!(n_after * normal(t) > 0.5 * n_after.norm()))
+            return false;
+          const double q = shape_quality(after[0], after[1], after[2]);
+          if (q < min_quality && q < quality(t))
+            return false;
+          for (unsigned int k = 0; k < 3; ++k)
+            if (ids[k] == b && (after[(k + 1) % 3].distance(p) > max_length || after[(k + 2) % 3].distance(p) > max_length))
+              return false;
+          std::sort(ids.begin(), ids.end());
+          made.push_back(ids);
+        }
+    std::sort(made.begin(), made.end());
+    return std::adjacent_find(made.begin(), made.end()) == made.end();
+  }
+
+  bool LocalMesh::collapse(unsigned int a, unsigned int b, double min_quality, double max_length)
+  {
+    // Two film vertices meet half way, and two border vertices along their
+    // border; otherwise b, the more constrained, stays where it is.
+    return merge(a, b, kind[a] == kind[b], min_quality, max_length, false);
+  }
+
+  bool LocalMesh::zip(unsigned int a, unsigned int b, double min_quality, double max_length)
+  {
+    // Two border vertices across their film meet half way; a junction stays.
+    if (kind[a] == junction && kind[b] != junction)
+      std::swap(a, b);
+    if (!merge(a, b, kind[a] == kind[b], min_quality, max_length, true))
+      return false;
+    classify_vertex(b);
+    for (const unsigned int w : neighbours(b))
+      classify_vertex(w);
+    return true;
+  }
+
+  void LocalMesh::classify_vertex(unsigned int v)
+  {
+    if (kind[v] == wire)
+      return;
+    unsigned int borders = 0, first = 0;
+    bool         mixed   = false;
+    for (const unsigned int w : neighbours(v))
+      if (const unsigned int n = edge_triangles(v, w).size(); n >= 3)
+        {
+          ++borders;
+          mixed = mixed || (first != 0 && n != first);
+          first = n;
+        }
+    kind[v] = borders == 0 ? film : borders == 2 && !mixed ? border : junction;
+  }
+
+  bool LocalMesh::merge(unsigned int a, unsigned int b, bool middle, double min_quality, double max_length, bool zip)
+  {
+    const dealii::Point<3> p = middle ? dealii::Point<3>(0.5 * (x[a] + x[b])) : x[b];
+    if (!can_collapse(a, b, p, min_quality, max_length, zip))
+      return false;
+    // What an undo needs.
+    const auto             removed = edge_triangles(a, b);
+    const dealii::Point<3> x_b     = x[b];
+    std::vector<double>    fields_b;
+    for (const auto &field : vertex_fields)
+      fields_b.push_back(field[b]);
+    const Tangent v_b = normal_velocity.empty() ? Tangent() : normal_velocity[b];
+
+    if (middle)
+      {
+        for (auto &field : vertex_fields)
+          field[b] = 0.5 * (field[a] + field[b]);
+        if (!normal_velocity.empty())
+          normal_velocity[b] = 0.5 * (normal_velocity[a] + normal_velocity[b]);
+      }
+    x[b] = p;
+    for (const unsigned int t : removed)
+      remove_triangle(t);
+    const auto moved = std::vector<unsigned int>(star[a]);
+    for (const unsigned int t : moved)
+      {
+        auto v = triangles[t];
+        std::replace(v.begin(), v.end(), a, b);
+        set_triangle(t, v);
+      }
+    if (star_agrees(b))
+      return true;
+    // The films around b no longer agree on their regions (one moved past
+    // another at a border): undone.
+    for (const unsigned int t : moved)
+      {
+        auto v = triangles[t];
+        std::replace(v.begin(), v.end(), b, a);
+        set_triangle(t, v);
+      }
+    for (const unsigned int t : removed)
+      {
+        triangle_alive[t] = 1;
+        for (const unsigned int i : triangles[t])
+          star[i].push_back(t);
+      }
+    x[b] = x_b;
+    for (unsigned int f = 0; f < vertex_fields.size(); ++f)
+      vertex_fields[f][b] = fields_b[f];
+    if (!normal_velocity.empty())
+      normal_velocity[b] = v_b;
+    return false;
+  }
+
+  bool LocalMesh::flip(unsigned int a, unsigned int b, double min_normal_dot)
+  {
+    const auto on_edge = edge_triangles(a, b);
+    if (on_edge.size() != 2 || regions[on_edge[0]] != regions[on_edge[1]])
+      return false;
+    // t1 = (a, b, c) and t2 = (b, a, d) in cyclic order (one film, one
+    // orientation); they become (d, b, c) and (c, a, d).
+    unsigned int t1 = on_edge[0], t2 = on_edge[1];
+    const auto   follows = [&](unsigned int t, unsigned int p, unsigned int q) {
+      for (unsigned int k = 0; k < 3; ++k)
+        if (triangles[t][k] == p && triangles[t][(k + 1) % 3] == q)
+          return true;
+      return false;
+    };
+    if (!follows(t1, a, b))
+      std::swap(t1, t2);
+    if (!follows(t1, a, b) || !follows(t2, b, a))
+      return false;
+    const auto third = [&](unsigned int t) {
+      for (const unsigned int v : triangles[t])
+        if (v != a && v != b)
+          return v;
+      return a;
+    };
+    const unsigned int c = third(t1), d = third(t2);
+    if (c == d || !edge_triangles(c, d).empty())
+      return false;
+    // A film vertex keeps at least three triangles.
+    if ((kind[a] == film && star[a].size() <= 3) || (kind[b] == film && star[b].size() <= 3))
+      return false;
+    const Tangent n1 = normal(t1), n2 = normal(t2);
+    if (!(n1 * n2 >= min_normal_dot))
+      return false;
+    const double before = std::min(quality(t1), quality(t2));
+    const double after  = std::min(shape_quality(x[d], x[b], x[c]), shape_quality(x[c], x[a], x[d]));
+    if (!(after > before * 1.01))
+      return false;
+    // The new triangles' normals must agree with the film's there.
+    const Tangent mean = n1 + n2;
+    const Tangent m1 = dealii::cross_product_3d(x[b] - x[d], x[c] - x[d]);
+    const Tangent m2 = dealii::cross_product_3d(x[a] - x[c], x[d] - x[c]);
+    if (!(m1 * mean > 0 && m2 * mean > 0))
+      return false;
+    const double  A1 = 0.5 * dealii::cross_product_3d(x[b] - x[a], x[c] - x[a]).norm();
+    const double  A2 = 0.5 * dealii::cross_product_3d(x[a] - x[b], x[d] - x[b]).norm();
+    const Tangent u  = (A1 * velocity[t1] + A2 * velocity[t2]) / (A1 + A2);
+    const auto old1 = triangles[t1], old2 = triangles[t2];
+    set_triangle(t1, {{d, b, c}});
+    set_triangle(t2, {{c, a, d}});
+    if (!star_agrees(c) || !star_agrees(d))
+      {
+        set_triangle(t1, old1);
+        set_triangle(t2, old2);
+        return false;
+      }
+    velocity[t1] = velocity[t2] = u;
+    return true;
+  }
+
+  void LocalMesh::write(FilmState &state) const
+  {
+    std::vector<unsigned int> number(x.size(), dealii::numbers::invalid_unsigned_int);
+    SurfaceMesh               mesh;
+    mesh.default_wire_id = default_wire_id;
+    state.vertex_origin.clear();
+    for (unsigned int v = 0; v < x.size(); ++v)
+      if (vertex_alive(v))
+        {
+          number[v] = mesh.vertices.size();
+          mesh.vertices.push_back(x[v]);
+          state.vertex_origin.push_back(origin[v]);
+        }
+    std::vector<Tangent> u;
+    for (unsigned int t = 0; t < triangles.size(); ++t)
+      if (triangle_alive[t])
+        {
+          mesh.triangles.push_back({{number[triangles[t][0]], number[triangles[t][1]], number[triangles[t][2]]}});
+          if (labelled)
+            mesh.regions.push_back(regions[t]);
+          u.push_back(velocity[t]);
+        }
+    for (const auto &w : wire_edges)
+      mesh.wire_edges.push_back({{{number[w.vertices[0]], number[w.vertices[1]]}}, w.id});
+    const auto take = [&](const std::vector<double> &field, Vector &out) {
+      out.reinit(mesh.n_vertices());
+      for (unsigned int v = 0; v < x.size(); ++v)
+        if (number[v] != dealii::numbers::invalid_unsigned_int)
+          out[number[v]] = field[v];
+    };
+    take(vertex_fields[0], state.thickness);
+    take(vertex_fields[1], state.thickness_rate);
+    if (vertex_fields.size() > 2)
+      take(vertex_fields[2], state.pressure);
+    if (!normal_velocity.empty())
+      {
+        state.normal_velocity.assign(mesh.n_vertices(), Tangent());
+        for (unsigned int v = 0; v < x.size(); ++v)
+          if (number[v] != dealii::numbers::invalid_unsigned_int)
+            state.normal_velocity[number[v]] = normal_velocity[v];
+      }
+    state.velocity = u;
+    state.mesh     = std::move(mesh);
+  }
+} // namespace lamella

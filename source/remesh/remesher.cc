@@ -1,0 +1,278 @@
+#include <lamella/physics/film_forces.h>
+#include <lamella/physics/surface_motion.h>
+#include <lamella/remesh/local_mesh.h>
+#include <lamella/remesh/remesher.h>
+#include <lamella/remesh/t1.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+namespace lamella
+{
+  namespace
+  {
+    using Clock = std::chrono::steady_clock;
+    double since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+    /// Every live edge once, as (a, b) with a < b.
+    std::vector<std::array<unsigned int, 2>> live_edges(const LocalMesh &mesh)
+    {
+      std::vector<std::array<unsigned int, 2>> edges;
+      for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+        if (mesh.alive(t))
+          for (unsigned int k = 0; k < 3; ++k)
+            {
+              const unsigned int a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
+              edges.push_back({{std::min(a, b), std::max(a, b)}});
+            }
+      std::sort(edges.begin(), edges.end());
+      edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+      return edges;
+    }
+
+    /// The target edge length at each vertex: uniform, or finer where the
+    /// film bends (the normal turns by curvature_angle along an edge).
+    std::vector<double> vertex_targets(const LocalMesh &mesh, const RemeshSettings &s)
+    {
+      std::vector<double> target(mesh.n_vertices(), s.target_length);
+      if (!s.adaptive)
+        return target;
+      std::vector<Tangent> normal(mesh.n_vertices());
+      for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+        if (mesh.alive(t))
+          for (const unsigned int v : mesh.triangles[t])
+            normal[v] += mesh.normal(t);
+      for (auto &n : normal)
+        if (n.norm() > 0)
+          n /= n.norm();
+      std::vector<double> curvature(mesh.n_vertices(), 0.);
+      for (const auto &e : live_edges(mesh))
+        {
+          // Film edges only: at a border the films' normals differ by the
+          // 120 degrees between them, which is no curvature.
+          if (mesh.edge_triangles(e[0], e[1]).size() != 2)
+            continue;
+          const double k = (normal[e[0]] - normal[e[1]]).norm() / mesh.length(e[0], e[1]);
+          curvature[e[0]] = std::max(curvature[e[0]], k);
+          curvature[e[1]] = std::max(curvature[e[1]], k);
+        }
+      for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+        {
+          const double wanted = curvature[v] > 0 ? s.curvature_angle / curvature[v] : s.max_length;
+          target[v]           = std::clamp(wanted, s.min_length, s.max_length);
+        }
+      return target;
+    }
+
+    unsigned int split_long_edges(LocalMesh &mesh, const RemeshSettings &s)
+    {
+      unsigned int splits = 0;
+      for (unsigned int round = 0; round < 4; ++round)
+        {
+          const auto target = vertex_targets(mesh, s);
+          std::vector<std::pair<double, std::array<unsigned int, 2>>> longest;
+          for (const auto &e : live_edges(mesh))
+            {
+              const double limit = s.split_above * std::min(target[e[0]], target[e[1]]);
+              if (mesh.length(e[0], e[1]) > limit)
+                longest.push_back({-mesh.length(e[0], e[1]) / limit, e});
+            }
+          if (longest.empty())
+            break;
+          std::sort(longest.begin(), longest.end());
+          unsigned int here = 0;
+          for (const auto &[ratio, e] : longest)
+            if (!mesh.edge_triangles(e[0], e[1]).empty() &&
+                mesh.split(e[0], e[1]) != dealii::numbers::invalid_unsigned_int)
+              ++here;
+          splits += here;
+          if (here == 0)
+            break;
+        }
+      return splits;
+    }
+
+    unsigned int collapse_short_edges(LocalMesh &mesh, const RemeshSettings &s)
+    {
+      const auto target = vertex_targets(mesh, s);
+      std::vector<std::pair<double, std::array<unsigned int, 2>>> shortest;
+      for (const auto &e : live_edges(mesh))
+        {
+          const double reference = std::min(target[e[0]], target[e[1]]);
+          if (mesh.length(e[0], e[1]) < s.collapse_below * reference)
+            shortest.push_back({mesh.length(e[0], e[1]) / reference, e});
+        }
+      std::sort(shortest.begin(), shortest.end());
+      unsigned int collapses = 0;
+      for (const auto &[ratio, e] : shortest)
+        {
+          const unsigned int a = e[0], b = e[1];
+          if (!mesh.vertex_alive(a) || !mesh.vertex_alive(b) || mesh.edge_triangles(a, b).empty() ||
+              !(mesh.length(a, b) < s.collapse_below * std::min(target[a], target[b])))
+            continue;
+          const double max_length = s.split_above * std::min(target[a], target[b]);
+          // The freer vertex goes into the more constrained one.
+          const bool ok = mesh.kind[a] > mesh.kind[b]
+                            ? mesh.collapse(b, a, s.collapse_quality, max_length)
+                            : mesh.collapse(a, b, s.collapse_quality, max_length) ||
+                                (mesh.kind[a] == mesh.kind[b] && mesh.collapse(b, a, s.collapse_quality, max_length));
+          collapses += ok;
+        }
+      return collapses;
+    }
+
+    /// T1 where a film is thinner than t1_length: its chords between two
+    /// of its border vertices, shortest first, zipped.
+    unsigned int zip_thin_films(LocalMesh &mesh, const RemeshSettings &s)
+    {
+      std::vector<std::pair<double, std::array<unsigned int, 2>>> chords;
+      for (const auto &e : live_edges(mesh))
+        if (mesh.kind[e[0]] != LocalMesh::film && mesh.kind[e[1]] != LocalMesh::film &&
+            mesh.length(e[0], e[1]) < s.t1_length && mesh.edge_triangles(e[0], e[1]).size() == 2)
+          chords.push_back({mesh.length(e[0], e[1]), e});
+      std::sort(chords.begin(), chords.end());
+      unsigned int zips = 0;
+      for (const auto &[length, e] : chords)
+        if (mesh.vertex_alive(e[0]) && mesh.vertex_alive(e[1]) && mesh.edge_triangles(e[0], e[1]).size() == 2 &&
+            mesh.kind[e[0]] != LocalMesh::film && mesh.kind[e[1]] != LocalMesh::film)
+          zips += mesh.zip(e[0], e[1], 0, s.split_above * s.target_length);
+      return zips;
+    }
+
+    unsigned int flip_edges(LocalMesh &mesh, const RemeshSettings &s)
+    {
+      unsigned int flips = 0;
+      for (unsigned int sweep = 0; sweep < 2; ++sweep)
+        {
+          unsigned int here = 0;
+          for (const auto &e : live_edges(mesh))
+            here += mesh.flip(e[0], e[1], s.flip_normal_dot);
+          flips += here;
+          if (here == 0)
+            break;
+        }
+      return flips;
+    }
+  } // namespace
+
+  double mean_edge_length(const SurfaceMesh &mesh)
+  {
+    const EdgeIncidence edges(mesh);
+    double              sum = 0;
+    for (const auto &e : edges.vertices)
+      sum += mesh.vertices[e[0]].distance(mesh.vertices[e[1]]);
+    return edges.n_edges() ? sum / edges.n_edges() : 0;
+  }
+
+  double worst_quality(const SurfaceMesh &mesh)
+  {
+    double worst = 1;
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      worst = std::min(worst, triangle_quality(mesh, t));
+    return worst;
+  }
+
+  RemeshReport remesh(FilmState &state, const RemeshSettings &settings)
+  {
+    RemeshReport report;
+    auto         start          = Clock::now();
+    report.worst_quality_before = worst_quality(state.mesh);
+    unsigned int n_old = 0;
+    const auto   old_component = vertex_components(state.mesh, n_old);
+    const auto   old_liquid    = component_masses(state, old_component, n_old);
+
+    LocalMesh mesh(state);
+    if (settings.t1)
+      report.pops += pop_four_film_edges(mesh, settings.pop_separation);
+    for (unsigned int pass = 0; pass < settings.passes; ++pass)
+      {
+        report.splits += split_long_edges(mesh, settings);
+        report.collapses += collapse_short_edges(mesh, settings);
+        if (settings.t1)
+          report.zips += zip_thin_films(mesh, settings);
+        report.flips += flip_edges(mesh, settings);
+      }
+    // What the zips closed, popped in the same remesh.
+    if (settings.t1 && report.zips > 0)
+      report.pops += pop_four_film_edges(mesh, settings.pop_separation);
+    report.seconds_edit = since(start);
+    // Without edits the mesh only slides (below): no rebuild, no change of
+    // topology for the other stages.
+    if (report.changed())
+      {
+        mesh.write(state);
+        start             = Clock::now();
+        state.retired_fem = std::move(state.fem);
+        state.fem         = std::make_unique<SurfaceFEM>(state.mesh);
+        report.seconds_rebuild = since(start);
+      }
+    else
+      {
+        state.vertex_origin.resize(state.mesh.n_vertices());
+        for (unsigned int v = 0; v < state.mesh.n_vertices(); ++v)
+          state.vertex_origin[v] = v;
+      }
+
+    start = Clock::now();
+    unsigned int n_new = 0;
+    const auto   new_component = vertex_components(state.mesh, n_new);
+    if (settings.smoothing > 0)
+      {
+        // The smoothing slides the mesh along the film: the fields are
+        // re-sampled, not stretched (move_surface). A vertex whose slide
+        // would turn a film past another at a border, or make a triangle
+        // worse than it was (and below 0.3), stays.
+        const NormalSpaces   spaces(state);
+        std::vector<Tangent> slide = tangential_relaxation(state, spaces, settings.smoothing);
+        LocalMesh            probe(state);
+        for (unsigned int i = 0; i < slide.size(); ++i)
+          if (slide[i].norm_square() > 0)
+            {
+              const double before = probe.worst_quality_at(i);
+              probe.x[i] += slide[i];
+              const double after = probe.worst_quality_at(i);
+              if (!probe.star_agrees(i) || (after < before && after < 0.3))
+                {
+                  probe.x[i] -= slide[i];
+                  slide[i] = Tangent();
+                }
+            }
+        const auto at = state.mesh.vertices;
+        move_surface(state, at, &slide, &new_component, n_new);
+      }
+    // Each component's liquid back to what it was before the remesh.
+    std::vector<unsigned int> old_of_new(n_new, 0);
+    for (unsigned int v = 0; v < state.mesh.n_vertices(); ++v)
+      old_of_new[new_component[v]] = old_component[state.vertex_origin[v]];
+    const auto liquid = component_masses(state, new_component, n_new);
+    std::vector<double> factor(n_new, 1.);
+    for (unsigned int c = 0; c < n_new; ++c)
+      if (liquid[c] > 0)
+        {
+          factor[c]                = old_liquid[old_of_new[c]] / liquid[c];
+          report.liquid_correction = std::max(report.liquid_correction, std::abs(factor[c] - 1));
+        }
+    for (unsigned int v = 0; v < state.mesh.n_vertices(); ++v)
+      state.thickness[v] *= factor[new_component[v]];
+    // The P0 velocity in its (new) triangle's plane, its speed kept.
+    for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
+      {
+        const Tangent &n     = state.fem->cell_normals()[t];
+        const double   speed = state.velocity[t].norm();
+        Tangent        u     = state.velocity[t] - (state.velocity[t] * n) * n;
+        if (const double length = u.norm(); length > 0)
+          state.velocity[t] = (speed / length) * u;
+      }
+    if (report.changed())
+      {
+        ++state.topology_version;
+        ++state.geometry_version;
+      }
+    report.worst_quality_after = worst_quality(state.mesh);
+    report.seconds_transfer    = since(start);
+    return report;
+  }
+
+} // namespace lamella

@@ -1,0 +1,155 @@
+#include <lamella/remesh/remeshing.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace lamella
+{
+  void Remeshing::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Remeshing");
+    prm.declare_entry("Target edge length", "1", Patterns::Double(0),
+                      "L: edges longer than Split above x L are split, shorter than Collapse below x L "
+                      "collapsed. In units of Length unit. 0 is refused.");
+    prm.declare_entry("Length unit", "mean edge", Patterns::Selection("mean edge|metre"),
+                      "'mean edge': Target edge length (and the adaptive lengths) relative to the input "
+                      "mesh's mean edge length; 'metre': absolute.");
+    prm.declare_entry("Interval", "1", Patterns::Integer(0),
+                      "Remesh every this many steps (at the start of the step); 0: only when the worst "
+                      "triangle falls below Minimum quality.");
+    prm.declare_entry("Minimum quality", "0.3", Patterns::Double(0, 1),
+                      "Also remesh in any step whose worst triangle shape quality (4 sqrt(3) area / sum "
+                      "of squared edges) is below this.");
+    prm.declare_entry("Passes", "2", Patterns::Integer(1, 20),
+                      "Rounds of split, collapse and flip per remesh.");
+    prm.declare_entry("Split above", "1.3333333333", Patterns::Double(1),
+                      "Edges longer than this x L are split (all films on a Plateau border together).");
+    prm.declare_entry("Collapse below", "0.8", Patterns::Double(0, 1),
+                      "Edges shorter than this x L are collapsed (a border vertex only along its border; "
+                      "junction points and wires stay).");
+    prm.declare_entry("Collapse quality", "0.2", Patterns::Double(0, 1),
+                      "A collapse may not leave a triangle below this quality where it was better before.");
+    prm.declare_entry("Flip angle", "20", Patterns::Double(0, 90),
+                      "Largest dihedral angle [degrees] across a film edge that is flipped (never across "
+                      "a Plateau border or a wire).");
+    prm.declare_entry("Smoothing", "0.5", Patterns::Double(0, 1),
+                      "Tangential relaxation after each remesh (fraction of the way to the centroid); the "
+                      "film is re-sampled, not stretched. 0: none.");
+    prm.declare_entry("Adaptive", "false", Patterns::Bool(),
+                      "Finer where the film bends: an edge turns the normal by at most Curvature angle, "
+                      "between Minimum length and Maximum length.");
+    prm.declare_entry("Curvature angle", "0.2", Patterns::Double(0),
+                      "Read only with Adaptive: the normal's turn [rad] along one edge.");
+    prm.declare_entry("Minimum length", "0.5", Patterns::Double(0),
+                      "Read only with Adaptive: shortest target, in Length unit.");
+    prm.declare_entry("Maximum length", "2", Patterns::Double(0),
+                      "Read only with Adaptive: longest target, in Length unit.");
+    prm.declare_entry("Improve input mesh", "true", Patterns::Bool(),
+                      "Remesh the input before the first step (not on a resumed run).");
+    prm.declare_entry("Input passes", "4", Patterns::Integer(1, 50),
+                      "Read only with Improve input mesh: rounds for the input.");
+    prm.declare_entry("T1", "true", Patterns::Bool(),
+                      "Pull apart edges where four films meet (Plateau's laws allow three) into a new "
+                      "film between the two bubbles that did not touch.");
+    prm.declare_entry("T1 length", "0.2", Patterns::Double(0, 1),
+                      "Read only with T1: a film narrower than this [x L] (a chord between two of its "
+                      "Plateau borders) is zipped shut there: its borders become one edge of four films, "
+                      "which then pops the other way. Below 2 x Pop separation (hysteresis).");
+    prm.declare_entry("Pop separation", "0.25", Patterns::Double(0, 0.5),
+                      "Read only with T1: how far [x L] each side of a popped edge moves, so that the new "
+                      "film starts 2 x this wide (its hysteresis: it is not collapsed back).");
+    prm.declare_entry("Check intersections", "true", Patterns::Bool(),
+                      "After every remesh, look for intersecting triangles (exact predicates) and stop "
+                      "with a diagnosis naming them instead of going on.");
+    prm.leave_subsection();
+  }
+
+  void Remeshing::parse_parameters(Parameters &prm)
+  {
+    Subsection s(prm, "Remeshing");
+    target = prm.get_positive("Target edge length");
+    unit   = prm.get("Length unit");
+    interval        = prm.get_integer("Interval");
+    minimum_quality = prm.get_double("Minimum quality");
+    settings.passes         = prm.get_integer("Passes");
+    settings.split_above    = prm.get_double("Split above");
+    settings.collapse_below = prm.get_double("Collapse below");
+    settings.collapse_quality = prm.get_double("Collapse quality");
+    settings.flip_normal_dot  = std::cos(prm.get_double("Flip angle") * M_PI / 180);
+    settings.smoothing        = prm.get_double("Smoothing");
+    settings.adaptive         = prm.get_bool("Adaptive");
+    if (settings.adaptive)
+      {
+        settings.curvature_angle = prm.get_positive("Curvature angle");
+        settings.min_length      = prm.get_positive("Minimum length");
+        settings.max_length      = prm.get_positive("Maximum length");
+        if (!(settings.min_length < settings.max_length))
+          prm.fail("Maximum length", "must be above Minimum length");
+      }
+    improve_input  = prm.get_bool("Improve input mesh");
+    input_passes   = prm.get_integer("Input passes");
+    t1             = prm.get_bool("T1");
+    pop_separation = prm.get_double("Pop separation");
+    t1_length      = prm.get_double("T1 length");
+    if (t1 && !(t1_length < 2 * pop_separation))
+      prm.fail("T1 length", "must be below 2 x Pop separation (" + std::to_string(2 * pop_separation) +
+                              "): a new film would be zipped shut again at once");
+    check_intersections = prm.get_bool("Check intersections");
+  }
+
+  void Remeshing::restore_carried_state(const std::vector<double> &state)
+  {
+    if (state.size() == 2)
+      {
+        reference_length = state[0];
+        events           = static_cast<unsigned int>(state[1]);
+      }
+  }
+
+  void Remeshing::initialize(FilmState &state, double)
+  {
+    // The unit is the input's mean edge (a resumed run gets it back from
+    // its checkpoint in restore_carried_state).
+    if (reference_length == 0)
+      reference_length = mean_edge_length(state.mesh);
+    const double scale = unit == "mean edge" ? reference_length : 1.;
+    settings.target_length  = target * scale;
+    settings.t1             = t1;
+    settings.t1_length      = t1_length * settings.target_length;
+    settings.pop_separation = pop_separation * settings.target_length;
+    if (settings.adaptive)
+      {
+        settings.min_length *= scale;
+        settings.max_length *= scale;
+      }
+    if (improve_input && state.step == 0 && events == 0)
+      run(state, input_passes, true);
+  }
+
+  void Remeshing::run(FilmState &state, unsigned int passes, bool)
+  {
+    RemeshSettings s = settings;
+    s.passes         = passes;
+    last             = remesh(state, s);
+    seconds["edit"] += last.seconds_edit;
+    seconds["rebuild"] += last.seconds_rebuild;
+    seconds["transfer"] += last.seconds_transfer;
+    state.report.remesh_edits += last.splits + last.collapses + last.flips;
+    state.report.t1_events += last.pops + last.zips;
+    ++events;
+  }
+
+  void Remeshing::advance(FilmState &state, double)
+  {
+    // The step about to be made is state.step + 1.
+    const bool due = (interval > 0 && state.step % interval == 0) || worst_quality(state.mesh) < minimum_quality;
+    if (due)
+      run(state, settings.passes, false);
+  }
+
+  LAMELLA_REGISTER(Stage, Remeshing, "remesh",
+                   "keeps the labelled mesh even (edge split, collapse, flip, smoothing; Plateau borders "
+                   "as curves, wires and junction points kept) and pops edges where four films meet (T1); "
+                   "list it before normal motion; subsection Remeshing.")
+} // namespace lamella

@@ -1,0 +1,312 @@
+#include <lamella/remesh/t1.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
+
+namespace lamella
+{
+  namespace
+  {
+    using Edge = std::array<unsigned int, 2>;
+
+    Edge edge_key(unsigned int a, unsigned int b) { return {{std::min(a, b), std::max(a, b)}}; }
+
+    std::map<Edge, unsigned int> edge_valences(const LocalMesh &mesh)
+    {
+      std::map<Edge, unsigned int> valence;
+      for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+        if (mesh.alive(t))
+          for (unsigned int k = 0; k < 3; ++k)
+            ++valence[edge_key(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3])];
+      return valence;
+    }
+
+    /// The four films on edge (a, b) in counter-clockwise order about a -> b,
+    /// each with its unit direction away from the edge, and the region in
+    /// the gap after each (between film k and film k + 1).
+    struct EdgeFan
+    {
+      std::array<unsigned int, 4> triangle;
+      std::array<Tangent, 4>      direction;
+      std::array<int, 4>          gap;
+    };
+
+    EdgeFan fan_of(const LocalMesh &mesh, unsigned int a, unsigned int b)
+    {
+      const auto on_edge = mesh.edge_triangles(a, b);
+      Tangent    e       = mesh.x[b] - mesh.x[a];
+      e /= e.norm();
+      std::vector<std::pair<double, unsigned int>> order;
+      std::map<unsigned int, Tangent>              d;
+      Tangent                                      reference;
+      for (const unsigned int t : on_edge)
+        {
+          Tangent r = mesh.x[mesh.third(t, a, b)] - mesh.x[a];
+          r -= (r * e) * e;
+          r /= r.norm();
+          d[t] = r;
+          if (reference.norm() == 0)
+            reference = r;
+          order.emplace_back(std::atan2(dealii::cross_product_3d(reference, r) * e, reference * r), t);
+        }
+      std::sort(order.begin(), order.end());
+      EdgeFan fan;
+      for (unsigned int k = 0; k < 4; ++k)
+        {
+          fan.triangle[k]  = order[k].second;
+          fan.direction[k] = d[order[k].second];
+        }
+      for (unsigned int k = 0; k < 4; ++k)
+        {
+          // The normal points towards the next film (counter-clockwise) when
+          // it is e x d: then the gap is the triangle's front region.
+          const unsigned int t     = fan.triangle[k];
+          const bool         front = mesh.normal(t) * dealii::cross_product_3d(e, fan.direction[k]) > 0;
+          fan.gap[k]               = mesh.regions[t][front ? 1 : 0];
+        }
+      return fan;
+    }
+
+    /// The triangles around @p v joined to @p seed through edges at v that
+    /// are not borders (the seed's fan).
+    std::vector<unsigned int> fan_around(const LocalMesh &mesh, unsigned int v, unsigned int seed)
+    {
+      std::vector<unsigned int> fan{seed}, todo{seed};
+      while (!todo.empty())
+        {
+          const unsigned int t = todo.back();
+          todo.pop_back();
+          for (const unsigned int w : mesh.triangles[t])
+            if (const auto across = mesh.edge_triangles(v, w); w != v && across.size() == 2)
+              for (const unsigned int s : across)
+                if (std::find(fan.begin(), fan.end(), s) == fan.end())
+                  {
+                    fan.push_back(s);
+                    todo.push_back(s);
+                  }
+        }
+      return fan;
+    }
+
+    /// Labels a new triangle t with @p regions (in the order that agrees
+    /// with its neighbours): at a border edge of t, the
+    /// region between t and the next triangle counter-clockwise is the one
+    /// that triangle has on that side.
+    void label_from_neighbour(LocalMesh &mesh, unsigned int t, const std::array<int, 2> &regions)
+    {
+      for (unsigned int k = 0; k < 3; ++k)
+        {
+          const unsigned int a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
+          const auto         on_edge = mesh.edge_triangles(a, b);
+          // A border edge: its other triangles are the old films (the
+          // strip's own edges carry no labels yet).
+          if (on_edge.size() < 3)
+            continue;
+          Tangent e = mesh.x[b] - mesh.x[a];
+          e /= e.norm();
+          Tangent reference = mesh.x[mesh.third(t, a, b)] - mesh.x[a];
+          reference -= (reference * e) * e;
+          reference /= reference.norm();
+          bool         t_ccw = false, n_ccw = false;
+          mesh.angle_about(t, a, b, e, reference, t_ccw);
+          unsigned int next = t;
+          double       best = 4 * M_PI;
+          for (const unsigned int s : on_edge)
+            if (s != t)
+              {
+                bool         ccw   = false;
+                const double angle = mesh.angle_about(s, a, b, e, reference, ccw);
+                if (angle < best)
+                  {
+                    best  = angle;
+                    next  = s;
+                    n_ccw = ccw;
+                  }
+              }
+          // The next triangle's clockwise side faces t.
+          const int between = mesh.regions[next][n_ccw ? 0 : 1];
+          const int other   = between == regions[0] ? regions[1] : regions[0];
+          mesh.regions[t]   = t_ccw ? std::array<int, 2>{{other, between}} : std::array<int, 2>{{between, other}};
+          return;
+        }
+    }
+
+    /// Pops one chain with pairing @p s (films s, s+1 of the first edge's
+    /// fan stay, s+2, s+3 go to the copies; the new film separates gap s+1,
+    /// between s+1 and s+2, from gap s+3). False if that pairing's new film
+    /// would separate a region from itself or the result does not agree.
+    bool pop_chain(LocalMesh &mesh, const std::vector<unsigned int> &chain, const EdgeFan &fan, unsigned int s,
+                   double separation)
+    {
+      // Pairing s: films s, s+1 stay, s+2, s+3 go to the copies; the
+      // new film separates gap s+1 (between s+1 and s+2) from gap s+3.
+      const auto new_regions = [&](unsigned int s) {
+        return std::array<int, 2>{{fan.gap[(s + 1) % 4], fan.gap[(s + 3) % 4]}};
+      };
+      // A new film with one region on both sides is none: the two pairs
+      // just come apart (two sheets that touched along the chain).
+      const std::array<int, 2> film_regions = new_regions(s);
+      const bool               separate     = film_regions[0] == film_regions[1];
+      // Group of every triangle on the chain: 0 stays, 1 goes to the copy.
+      std::map<unsigned int, int> group;
+      for (unsigned int k = 0; k < 4; ++k)
+        group[fan.triangle[k]] = (k == s || k == (s + 1) % 4) ? 0 : 1;
+      // The chain's ends stay themselves; inner vertices get copies.
+      std::vector<unsigned int> copy = chain;
+      std::vector<std::vector<unsigned int>> moving(chain.size());
+      std::vector<dealii::Point<3>>          stay_at(chain.size()), copy_at(chain.size());
+      for (unsigned int k = 1; k + 1 < chain.size(); ++k)
+        {
+          const unsigned int v = chain[k];
+          Tangent            pull[2];
+          for (const unsigned int t : mesh.edge_triangles(chain[k - 1], v))
+            {
+              const int g = group.at(t);
+              for (const unsigned int f : fan_around(mesh, v, t))
+                {
+                  group[f] = g;
+                  if (g == 1)
+                    moving[k].push_back(f);
+                }
+              Tangent r = mesh.x[mesh.third(t, chain[k - 1], v)] - mesh.x[v];
+              Tangent e = mesh.x[chain[k + 1]] - mesh.x[chain[k - 1]];
+              e /= e.norm();
+              r -= (r * e) * e;
+              pull[g] += r / r.norm();
+            }
+          for (auto &p : pull)
+            if (p.norm() > 0)
+              p /= p.norm();
+          stay_at[k] = mesh.x[v] + separation * pull[0];
+          copy_at[k] = mesh.x[v] + separation * pull[1];
+        }
+      for (unsigned int k = 1; k + 1 < chain.size(); ++k)
+        {
+          copy[k]        = mesh.add_vertex(copy_at[k], chain[k], LocalMesh::border);
+          mesh.x[chain[k]] = stay_at[k];
+          for (const unsigned int t : moving[k])
+            {
+              auto v = mesh.triangles[t];
+              std::replace(v.begin(), v.end(), chain[k], copy[k]);
+              mesh.set_triangle(t, v);
+            }
+        }
+      // The new film: a strip between the chain and its copy, tapering
+      // to the chain's ends, at rest. Its sides take their regions from
+      // the films next to it, so that labels and orientation agree.
+      std::vector<unsigned int> strip;
+      const auto add = [&](unsigned int a, unsigned int b, unsigned int c) {
+        if (!separate && a != b && b != c && c != a)
+          strip.push_back(mesh.add_triangle({{a, b, c}}, film_regions, Tangent()));
+      };
+      for (unsigned int k = 0; k + 1 < chain.size(); ++k)
+        {
+          add(chain[k], chain[k + 1], copy[k + 1]);
+          add(chain[k], copy[k + 1], copy[k]);
+        }
+      for (const unsigned int t : strip)
+        label_from_neighbour(mesh, t, film_regions);
+      // Every edge at the chain and its copies must still agree.
+      std::vector<unsigned int> touched = chain;
+      touched.insert(touched.end(), copy.begin(), copy.end());
+      for (const unsigned int v : touched)
+        for (const unsigned int w : mesh.neighbours(v))
+          if (!mesh.regions_agree(v, w))
+            return false;
+      return true;
+    }
+  } // namespace
+
+  unsigned int pop_four_film_edges(LocalMesh &mesh, double separation)
+  {
+    // A chain's inner vertices have exactly two border edges, both of four
+    // films; an edge between two other vertices is split first so that
+    // every chain has an inner vertex to copy.
+    const auto inner_of = [&](const std::map<Edge, unsigned int> &valence) {
+      std::vector<unsigned int> fours(mesh.n_vertices(), 0), borders(mesh.n_vertices(), 0);
+      for (const auto &[edge, count] : valence)
+        for (const unsigned int v : edge)
+          {
+            if (count == 4)
+              ++fours[v];
+            if (count >= 3)
+              ++borders[v];
+          }
+      std::vector<char> inner(mesh.n_vertices());
+      for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+        inner[v] = fours[v] == 2 && borders[v] == 2 && mesh.kind[v] != LocalMesh::wire;
+      return inner;
+    };
+    {
+      const auto valence = edge_valences(mesh);
+      const auto inner   = inner_of(valence);
+      for (const auto &[edge, count] : valence)
+        if (count == 4 && !inner[edge[0]] && !inner[edge[1]])
+          mesh.split(edge[0], edge[1]);
+    }
+    const auto valence = edge_valences(mesh);
+    const auto inner   = inner_of(valence);
+    std::map<unsigned int, std::vector<unsigned int>> four_neighbours;
+    for (const auto &[edge, count] : valence)
+      if (count == 4)
+        {
+          four_neighbours[edge[0]].push_back(edge[1]);
+          four_neighbours[edge[1]].push_back(edge[0]);
+        }
+
+    unsigned int    popped = 0;
+    std::set<Edge>  done;
+    for (const auto &[start, next] : four_neighbours)
+      {
+        if (inner[start])
+          continue;
+        for (const unsigned int first : next)
+          {
+            if (done.count(edge_key(start, first)))
+              continue;
+            // Walk the chain start, first, ... to its other end.
+            std::vector<unsigned int> chain{start, first};
+            while (inner[chain.back()])
+              {
+                const auto        &nb   = four_neighbours[chain.back()];
+                const unsigned int prev = chain[chain.size() - 2];
+                chain.push_back(nb[0] == prev ? nb[1] : nb[0]);
+              }
+            for (unsigned int k = 0; k + 1 < chain.size(); ++k)
+              done.insert(edge_key(chain[k], chain[k + 1]));
+            if (chain.size() < 3 || chain.front() == chain.back())
+              continue;
+
+            // The pairing, from the first edge: films k, k+1 together when
+            // they pull harder than the other pairs. A pop is made on a
+            // copy of the mesh and kept only if the films around it still
+            // agree on their regions (nearly tangent films can swap their
+            // order when moved); else the other pairing, a smaller
+            // separation, or the chain stays as it is (counted by
+            // diagnostics.csv).
+            const EdgeFan fan  = fan_of(mesh, chain[0], chain[1]);
+            const double  even = (fan.direction[0] + fan.direction[1]).norm() + (fan.direction[2] + fan.direction[3]).norm();
+            const double  odd  = (fan.direction[1] + fan.direction[2]).norm() + (fan.direction[3] + fan.direction[0]).norm();
+            const unsigned int preferred = even >= odd ? 0 : 1;
+            bool               ok        = false;
+            for (const unsigned int s : {preferred, 1 - preferred})
+              for (const double fraction : {1., 0.3, 0.1, 0.03})
+                if (!ok)
+                  {
+                    LocalMesh trial = mesh;
+                    if (pop_chain(trial, chain, fan, s, fraction * separation))
+                      {
+                        mesh = std::move(trial);
+                        ok   = true;
+                      }
+                  }
+            popped += ok;
+          }
+      }
+    mesh.classify();
+    return popped;
+  }
+} // namespace lamella

@@ -1,0 +1,266 @@
+// Verification of remeshing (issue 17): edits that sample the film instead
+// of smearing it, liquid kept per component through thousands of edits,
+// Plateau's laws restored on the authors' 10bubbles foam by T1 pops.
+
+#include <deal.II/base/mpi.h>
+
+#include <lamella/mesh/generators.h>
+#include <lamella/mesh/junction_graph.h>
+#include <lamella/mesh/readers.h>
+#include <lamella/mesh/region_labels.h>
+#include <lamella/physics/film_forces.h>
+#include <lamella/physics/surface_motion.h>
+#include <lamella/remesh/local_mesh.h>
+#include <lamella/remesh/remesher.h>
+
+#include "test_support.h"
+
+#include <chrono>
+#include <random>
+
+using namespace lamella;
+using namespace lamella::testing;
+
+namespace
+{
+  const std::string source_dir = LAMELLA_SOURCE_DIR;
+
+  FilmState film_on(const SurfaceMesh &mesh, const std::function<double(const dealii::Point<3> &)> &h)
+  {
+    FilmState state;
+    state.mesh = mesh;
+    state.fem  = std::make_unique<SurfaceFEM>(state.mesh);
+    state.thickness.reinit(mesh.n_vertices());
+    state.thickness_rate.reinit(mesh.n_vertices());
+    for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
+      state.thickness[i] = h(mesh.vertices[i]);
+    state.velocity.assign(mesh.n_triangles(), Tangent());
+    return state;
+  }
+
+  SurfaceMesh jiggled_square(unsigned int n, unsigned int seed)
+  {
+    std::mt19937                           random(seed);
+    std::uniform_real_distribution<double> u(-0.3, 0.3);
+    SurfaceMesh flat = rectangle({0, 0, 0}, Tangent{{0.1, 0, 0}}, Tangent{{0, 0.1, 0}}, n, n, {{1, 1, 1, 1}});
+    for (unsigned int j = 1; j < n; ++j)
+      for (unsigned int i = 1; i < n; ++i)
+        for (unsigned int d = 0; d < 2; ++d)
+          flat.vertices[j * (n + 1) + i][d] += u(random) * 0.1 / n;
+    validate_and_orient(flat, "jiggled square");
+    return flat;
+  }
+
+  /// Random splits, collapses and flips on a LocalMesh; returns how many took.
+  unsigned int random_edits(LocalMesh &mesh, unsigned int attempts, std::mt19937 &random, double mean_edge)
+  {
+    unsigned int done = 0;
+    for (unsigned int k = 0; k < attempts; ++k)
+      {
+        std::uniform_int_distribution<unsigned int> pick(0, mesh.n_triangles() - 1);
+        const unsigned int                          t = pick(random);
+        if (!mesh.alive(t))
+          continue;
+        const unsigned int e = random() % 3, a = mesh.triangles[t][e], b = mesh.triangles[t][(e + 1) % 3];
+        switch (random() % 3)
+          {
+            case 0:
+              done += mesh.split(a, b) != dealii::numbers::invalid_unsigned_int;
+              break;
+            case 1:
+              done += mesh.collapse(a, b, 0.1, 3 * mean_edge);
+              break;
+            default:
+              done += mesh.flip(a, b, 0.9);
+          }
+      }
+    return done;
+  }
+
+  /// The edits sample the old P1 field at the new vertices: a linear
+  /// thickness on a flat film stays exactly linear (before any liquid
+  /// put-back), a uniform velocity uniform, and the result is a valid
+  /// labelled mesh.
+  void transfer_sampling()
+  {
+    const auto linear = [](const dealii::Point<3> &p) { return 500e-9 * (1 + 2 * p[0] - 3 * p[1]); };
+    FilmState  state  = film_on(jiggled_square(12, 3), linear);
+    const Tangent u0{{0.01, -0.02, 0}};
+    state.velocity.assign(state.mesh.n_triangles(), u0);
+    std::mt19937 random(17);
+    LocalMesh    mesh(state);
+    const double mean = mean_edge_length(state.mesh);
+    const unsigned int done = random_edits(mesh, 6000, random, mean);
+    mesh.write(state);
+    double error = 0, speed = 0;
+    for (unsigned int i = 0; i < state.mesh.n_vertices(); ++i)
+      error = std::max(error, std::abs(state.thickness[i] / linear(state.mesh.vertices[i]) - 1));
+    for (const auto &u : state.velocity)
+      speed = std::max(speed, (u - u0).norm() / u0.norm());
+    check("random edits that took (of 6000 attempts)", done > 1500, done, "> 1500");
+    check("linear h on a flat film: sampled exactly at the new vertices", error < 1e-13, error, "< 1e-13 relative");
+    check("uniform velocity stays uniform", speed < 1e-14, speed, "< 1e-14 relative");
+    bool valid = true;
+    try
+      {
+        SurfaceMesh copy = state.mesh;
+        validate_and_orient(copy, "edited square");
+      }
+    catch (const std::exception &e)
+      {
+        valid = false;
+        std::cout << e.what() << "\n";
+      }
+    check("the edited mesh is valid (validate_and_orient)", valid, valid, "1");
+  }
+
+  /// Over 10^4 edits (remeshes at random targets between 0.5 and 1.6 mean
+  /// edges, the vertices jiggled in between), each component's liquid is
+  /// kept to 1e-13, h stays positive and within the start's range up to
+  /// the put-back factors, which stay small (the sampling itself moves
+  /// little liquid); a uniform film stays uniform.
+  void liquid_through_edits()
+  {
+    const double h0   = 500e-9;
+    const auto   bump = [&](const dealii::Point<3> &p) { return h0 * (1 + 0.5 * std::sin(200 * p[0]) * std::cos(150 * p[2])); };
+    // A sphere and three films on a border (a foam's structure, with wires).
+    const SurfaceMesh sphere = icosphere({0, 0, 0}, 0.02, 12);
+    SurfaceMesh       fan    = film_fan({0, 0, 0}, Tangent{{0, 0, 0.05}}, {0, 2.0, 4.2}, 0.04, 8, 10);
+    validate_and_orient(fan, "three films");
+    for (const auto &[name, mesh, field] :
+         std::vector<std::tuple<std::string, const SurfaceMesh *, bool>>{
+           {"sphere, bump", &sphere, true}, {"sphere, uniform", &sphere, false}, {"three films, bump", &fan, true}})
+      {
+        FilmState state = film_on(*mesh, [&](const dealii::Point<3> &p) { return field ? bump(p) : h0; });
+        const double h_min = *std::min_element(state.thickness.begin(), state.thickness.end());
+        const double h_max = *std::max_element(state.thickness.begin(), state.thickness.end());
+        unsigned int n = 0;
+        const auto   start_component = vertex_components(state.mesh, n);
+        const auto   start           = component_masses(state, start_component, n);
+        std::mt19937 random(23);
+        std::uniform_real_distribution<double> target(0.5, 1.6), jiggle(-0.15, 0.15);
+        const double   mean = mean_edge_length(state.mesh);
+        unsigned int   edits = 0, remeshes = 0;
+        double         drift = 0, correction = 0, low = 1, high = 1, spread = 0;
+        while (edits < 10000 && remeshes < 200)
+          {
+            RemeshSettings s;
+            s.target_length      = target(random) * mean;
+            s.passes             = 1;
+            const RemeshReport r = remesh(state, s);
+            edits += r.splits + r.collapses + r.flips;
+            ++remeshes;
+            correction   = std::max(correction, r.liquid_correction);
+            unsigned int m = 0;
+            const auto   component = vertex_components(state.mesh, m);
+            const auto   liquid    = component_masses(state, component, m);
+            for (unsigned int c = 0; c < m; ++c)
+              drift = std::max(drift, std::abs(liquid[c] / start[c] - 1));
+            low    = std::min(low, *std::min_element(state.thickness.begin(), state.thickness.end()) / h_min);
+            high   = std::max(high, *std::max_element(state.thickness.begin(), state.thickness.end()) / h_max);
+            spread = std::max(spread, (*std::max_element(state.thickness.begin(), state.thickness.end()) -
+                                       *std::min_element(state.thickness.begin(), state.thickness.end())) / h0);
+            // Jiggle film vertices in their plane between remeshes (a
+            // slide, which re-samples), as the motion would.
+            const NormalSpaces   spaces(state);
+            std::vector<Tangent> slide(state.mesh.n_vertices());
+            const double         step = 0.5 * s.target_length;
+            for (unsigned int i = 0; i < slide.size(); ++i)
+              if (spaces.dimension[i] == 1)
+                {
+                  const Tangent d{{jiggle(random) * step, jiggle(random) * step, jiggle(random) * step}};
+                  slide[i] = d - spaces.project(i, d);
+                }
+            const auto at = state.mesh.vertices;
+            move_surface(state, at, &slide);
+          }
+        check(name + ": edits made", edits >= 10000, edits, ">= 10^4 (in " + std::to_string(remeshes) + " remeshes)");
+        check(name + ": liquid per component through every edit", drift < 1e-13, drift, "< 1e-13 relative");
+        check(name + ": largest put-back factor - 1 (liquid the edits moved)", correction < 2e-2, correction, "< 2e-2");
+        if (field)
+          {
+            check(name + ": h stays positive, min / start min", low > 0.97, low, "> 0.97");
+            check(name + ": max / start max (no new extremum beyond the put-back)", high < 1.03, high, "< 1.03");
+          }
+        else
+          check(name + ": a uniform film stays uniform (spread / h0)", spread < 1e-12, spread, "< 1e-12");
+      }
+  }
+
+  /// The authors' 10bubbles.obj (read from ../shared/meshes, never copied):
+  /// 43 edges where four films meet and triangles of quality 0.0175. The
+  /// input remesh with T1 pops must leave three films on every border edge,
+  /// lift the worst quality and keep each component's liquid.
+  void ten_bubbles_plateau()
+  {
+    std::string folder = source_dir + "/../shared/meshes";
+    if (!std::filesystem::exists(folder + "/10bubbles.obj"))
+      folder = "/work/shared/meshes";
+    if (!std::filesystem::exists(folder + "/10bubbles.obj"))
+      {
+        std::cout << "SKIP: 10bubbles.obj not found beside the checkout (../shared/meshes)\n";
+        std::exit(77);
+      }
+    SurfaceMesh mesh = read_obj(folder + "/10bubbles.obj");
+    mesh.regions     = read_face_labels(folder + "/10bubbles_flabel.txt", mesh.n_triangles());
+    validate_and_orient(mesh, "10bubbles.obj");
+    FilmState state = film_on(mesh, [](const dealii::Point<3> &) { return 500e-9; });
+    const PlateauCounts before = count_plateau(state.mesh);
+    const double        q0     = worst_quality(state.mesh);
+    const auto          V0     = region_volumes(state.mesh);
+    unsigned int        n      = 0;
+    const auto          parts  = vertex_components(state.mesh, n);
+    const auto          start  = component_masses(state, parts, n);
+    RemeshSettings      s;
+    s.target_length = mean_edge_length(state.mesh);
+    s.passes         = 4;
+    s.t1             = true;
+    s.t1_length      = 0.2 * s.target_length;
+    s.pop_separation = 0.25 * s.target_length;
+    const auto         clock = std::chrono::steady_clock::now();
+    const RemeshReport r     = remesh(state, s);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
+    const PlateauCounts after = count_plateau(state.mesh);
+    std::cout << "10bubbles: " << r.pops << " T1 pops, " << r.splits << " splits, " << r.collapses << " collapses, "
+              << r.flips << " flips, " << r.zips << " zips in " << seconds << " s (edit " << r.seconds_edit << ", rebuild "
+              << r.seconds_rebuild << ", transfer " << r.seconds_transfer << "); border edges without three films "
+              << before.borders_other << " -> " << after.borders_other << ", junctions without four borders "
+              << before.junctions_other << " -> " << after.junctions_other << "\n";
+    check("10bubbles input: border edges without three films", before.borders_other == 43, before.borders_other, "43");
+    check("10bubbles after the input remesh: border edges without three films", after.borders_other == 0,
+          after.borders_other, "0");
+    check("10bubbles: worst quality lifted from " + number(q0), r.worst_quality_after > 0.2, r.worst_quality_after, "> 0.2");
+    unsigned int m = 0;
+    const auto   parts_after = vertex_components(state.mesh, m);
+    const auto   liquid      = component_masses(state, parts_after, m);
+    check("10bubbles: one component before and after", n == 1 && m == 1, m, "1");
+    check("10bubbles: liquid kept", std::abs(liquid[0] / start[0] - 1) < 1e-13, std::abs(liquid[0] / start[0] - 1),
+          "< 1e-13");
+    const auto V = region_volumes(state.mesh);
+    double     change = 0;
+    for (unsigned int b = 1; b < V0.size(); ++b)
+      change = std::max(change, std::abs(V[b] / V0[b] - 1));
+    check("10bubbles: air volumes before the motion restores them (the remesh's change)", change < 2e-2, change,
+          "< 2e-2 (restored by the air-volume correction in the same step)");
+    bool valid = true;
+    try
+      {
+        SurfaceMesh copy = state.mesh;
+        validate_and_orient(copy, "remeshed 10bubbles");
+      }
+    catch (const std::exception &e)
+      {
+        valid = false;
+        std::cout << e.what() << "\n";
+      }
+    check("10bubbles: the remeshed foam is a valid labelled mesh", valid, valid, "1");
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  return run_cases(argc, argv, {{"transfer_sampling", transfer_sampling},
+                                {"liquid_through_edits", liquid_through_edits},
+                                {"ten_bubbles_plateau", ten_bubbles_plateau}});
+}
