@@ -25,6 +25,18 @@ add_library(lamella_core SHARED ${LAMELLA_SOURCES})
 target_include_directories(lamella_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_include_directories(lamella_core SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
 target_link_libraries(lamella_core embree PNG::PNG ${GMSH_LIBRARY})
+# The remeshing's self-intersection check (source/remesh/intersections.cc)
+# is the only file that includes CGAL: header-only, with GMP and MPFR for
+# its exact arithmetic. CGAL's interval filters need the rounding mode
+# respected (-frounding-math): for that file alone, which also compiles it
+# outside its folder's unity translation unit.
+find_path(CGAL_INCLUDE_DIR CGAL/version.h REQUIRED)
+find_library(GMP_LIBRARY gmp REQUIRED)
+find_library(MPFR_LIBRARY mpfr REQUIRED)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/source/remesh/intersections.cc PROPERTIES
+  COMPILE_OPTIONS -frounding-math COMPILE_DEFINITIONS "CGAL_USE_GMP;CGAL_USE_MPFR")
+target_include_directories(lamella_core SYSTEM PRIVATE ${CGAL_INCLUDE_DIR})
+target_link_libraries(lamella_core ${MPFR_LIBRARY} ${GMP_LIBRARY})
 deal_ii_setup_target(lamella_core)
 
 # The FE core (base, mesh, fem) once more against deal.II's debug build

@@ -104,5 +104,8 @@ foreach(entry test_motion.catenoid:78 test_motion.oscillation:77 cli:74 kill_res
   set_tests_properties(${test} PROPERTIES COST ${seconds})
 endforeach()
 
+# The checks the remeshing runs on its result (self-intersections).
+lamella_test_program(test_remesh_checks intersect_sphere intersect_two_spheres intersect_fold intersect_foam)
+
 # (The debug twin and the replays built on it run under the sanitizers.)
 lamella_sanitizer_environment(${debug_cases} program_arguments)

@@ -1,0 +1,243 @@
+// Checks the remeshing runs on its result: the self-intersection checker
+// (remesh/intersections.h) against meshes whose answer is known by
+// construction: a closed sphere and a foam (none), two overlapping spheres,
+// a fold and a pierced corner (some), and the borderline cases a wrong
+// treatment of shared vertices and edges would get wrong (a sharp but
+// valid edge, a near miss 1e-12 apart, coplanar overlap).
+
+#include <lamella/mesh/generators.h>
+#include <lamella/mesh/readers.h>
+#include <lamella/remesh/intersections.h>
+
+#include "test_support.h"
+
+#include <chrono>
+#include <cstdlib>
+
+using namespace lamella;
+using namespace lamella::testing;
+
+namespace
+{
+  using Pairs = std::vector<std::array<unsigned int, 2>>;
+
+  /// A mesh of the given triangles, for the small hand-made cases.
+  SurfaceMesh triangles(const std::vector<dealii::Point<3>> &points,
+                        const std::vector<std::array<unsigned int, 3>> &tris)
+  {
+    SurfaceMesh mesh;
+    mesh.vertices  = points;
+    mesh.triangles = tris;
+    return mesh;
+  }
+
+  /// @p b's triangles after @p a's (vertices renumbered), as one mesh.
+  SurfaceMesh merged(SurfaceMesh a, const SurfaceMesh &b)
+  {
+    const unsigned int n = a.n_vertices();
+    a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
+    for (auto t : b.triangles)
+      {
+        for (auto &v : t)
+          v += n;
+        a.triangles.push_back(t);
+      }
+    return a;
+  }
+
+  unsigned int count(const SurfaceMesh &mesh) { return intersecting_triangles(mesh, 1000000).size(); }
+
+  /// One check's wall time in ms, the best of @p repeats (a shared
+  /// machine). Printed, not checked: sanitizer builds run these too.
+  double check_ms(const SurfaceMesh &mesh, unsigned int &n_pairs, unsigned int repeats = 3)
+  {
+    double best = 1e300;
+    for (unsigned int k = 0; k < repeats; ++k)
+      {
+        const auto start = std::chrono::steady_clock::now();
+        n_pairs          = intersecting_triangles(mesh).size();
+        best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      }
+    return best;
+  }
+
+  /// The authors' benchmark meshes: $LAMELLA_SHARED_MESHES, else ../shared/meshes
+  /// beside the checkout (as the benchmarks find them). "" if absent: the
+  /// project's tests must not depend on them (/work/shared/meshes/README.md).
+  std::string shared_mesh(const std::string &name)
+  {
+    const char       *env  = std::getenv("LAMELLA_SHARED_MESHES");
+    const std::string file = (env ? std::string(env) : std::string(LAMELLA_SOURCE_DIR) + "/../shared/meshes") + "/" + name;
+    if (std::filesystem::exists(file))
+      return file;
+    std::cout << "SKIP " << name << ": " << file << " not found (set LAMELLA_SHARED_MESHES)\n";
+    return "";
+  }
+
+  void intersect_sphere()
+  {
+    const SurfaceMesh sphere = icosphere({0, 0, 0}, 1, 8);
+    const Pairs       pairs  = intersecting_triangles(sphere);
+    check("icosphere (1280 triangles): no intersecting pairs", pairs.empty(), pairs.size(), "0");
+    check("icosphere: the description of no pairs is empty", describe_intersections(sphere, pairs).empty(),
+          "'" + describe_intersections(sphere, pairs) + "'");
+
+    // A vertex pushed through the sphere to beyond the far side: its star
+    // pierces the triangles there (pairs sharing nothing).
+    SurfaceMesh pierced = sphere;
+    pierced.vertices[0] = dealii::Point<3>() - 1.2 * (pierced.vertices[0] - dealii::Point<3>());
+    const unsigned int n = count(pierced);
+    check("icosphere, a vertex pushed out through the far side: pairs found", n > 0, n, "> 0");
+
+    // Speed: ~100k triangles (frequency 70: 98,000).
+    const SurfaceMesh fine = icosphere({0, 0, 0}, 1, 70);
+    unsigned int      n_fine;
+    const double      ms = check_ms(fine, n_fine);
+    check("icosphere, " + std::to_string(fine.n_triangles()) + " triangles: no pairs", n_fine == 0, n_fine, "0");
+    std::printf("TIME one check, icosphere of %u triangles: %.1f ms (best of 3)\n", fine.n_triangles(), ms);
+  }
+
+  void intersect_two_spheres()
+  {
+    const SurfaceMesh a = icosphere({0, 0, 0}, 1, 8), b = icosphere({1.2, 0, 0}, 1, 8);
+    const SurfaceMesh both  = merged(a, b);
+    const Pairs       pairs = intersecting_triangles(both);
+    const unsigned int n    = count(both);
+    check("two overlapping spheres: intersecting pairs", n > 0, n, "> 0 (along the circle where they cross)");
+    check("two overlapping spheres: at most max_pairs = 16 returned", pairs.size() == std::min(16u, n), pairs.size(),
+          "min(16, all)");
+    bool across = true;
+    for (const auto &[t, s] : pairs)
+      across = across && t < a.n_triangles() && s >= a.n_triangles();
+    check("two overlapping spheres: every pair has one triangle of each sphere", across, across, "1");
+    const std::string line = describe_intersections(both, pairs);
+    const bool        named = !pairs.empty() &&
+                       line.find("triangles " + std::to_string(pairs[0][0] + 1) + " and " +
+                                 std::to_string(pairs[0][1] + 1) + " intersect near (") != std::string::npos;
+    check("two overlapping spheres: the line names the first pair (from 1) and a point", named, line);
+    // The point is where they meet: on the plane x = 0.6 of the crossing circle.
+    const auto   open = line.find("near (");
+    const double x    = open == std::string::npos ? NAN : std::atof(line.c_str() + open + 6);
+    check("two overlapping spheres: the point named lies near the crossing plane x = 0.6", std::abs(x - 0.6) < 0.1, x,
+          "0.6 +- 0.1 (triangles ~0.15 across)");
+
+    const unsigned int apart = count(merged(a, icosphere({2.01, 0, 0}, 1, 8)));
+    check("two spheres 0.01 apart: no pairs", apart == 0, apart, "0");
+
+    // Parallel triangles, a near miss 1e-12 apart, and coplanar overlapping.
+    const auto parallel = [](double gap) {
+      return triangles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.1, 0.1, gap}, {1.1, 0.1, gap}, {0.1, 1.1, gap}},
+                       {{{0, 1, 2}}, {{3, 4, 5}}});
+    };
+    const unsigned int miss = count(parallel(1e-12)), touch = count(parallel(0));
+    check("parallel triangles 1e-12 apart: no pair", miss == 0, miss, "0");
+    check("coplanar overlapping triangles (0 apart): one pair", touch == 1, touch, "1");
+  }
+
+  void intersect_fold()
+  {
+    // A flat refined square: coplanar neighbours on either side of their
+    // edges, none intersecting.
+    SurfaceMesh square = rectangle({0, 0, 0}, dealii::Tensor<1, 3>({1., 0., 0.}),
+                                   dealii::Tensor<1, 3>({0., 1., 0.}), 8, 8, {{1, 1, 1, 1}});
+    unsigned int flat = count(square);
+    check("flat 8x8 square: no pairs", flat == 0, flat, "0");
+    // Its middle vertex pushed (in its plane) through a neighbour triangle:
+    // its star folds over the triangles beyond.
+    unsigned int middle = 0;
+    for (unsigned int v = 0; v < square.n_vertices(); ++v)
+      if (square.vertices[v].distance({0.5, 0.5, 0}) < square.vertices[middle].distance({0.5, 0.5, 0}))
+        middle = v;
+    square.vertices[middle] += dealii::Tensor<1, 3>({1.3 / 8, 0.4 / 8, 0.});
+    const Pairs fold = intersecting_triangles(square);
+    check("square with its middle vertex pushed through a neighbour: pairs found", !fold.empty(), fold.size(), "> 0");
+    check("fold: described", !describe_intersections(square, fold).empty(), describe_intersections(square, fold));
+
+    // Two triangles on an edge (0, 1): a sharp but valid angle, exactly
+    // folded onto each other, and flat (opposite sides).
+    const auto hinge = [](const dealii::Point<3> &far) {
+      return triangles({{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, far}, {{{0, 1, 2}}, {{1, 0, 3}}});
+    };
+    const unsigned int sharp = count(hinge({0.5, 1, 1e-6})), folded = count(hinge({0.3, 0.5, 0})),
+                       open_flat = count(hinge({0.5, -1, 0}));
+    check("edge-sharing pair at a sharp valid angle (1e-6 rad): no pair", sharp == 0, sharp, "0");
+    check("edge-sharing pair folded flat onto each other: one pair", folded == 1, folded, "1");
+    check("edge-sharing pair flat, opposite sides: no pair", open_flat == 0, open_flat, "0");
+    // Three on one edge, as at a Plateau border, two of them 1e-9 rad apart.
+    const unsigned int border = count(triangles({{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, -0.5, 0.8}, {0.5, 1, 1e-9}},
+                                                {{{0, 1, 2}}, {{0, 1, 3}}, {{0, 1, 4}}}));
+    check("three triangles on one edge, two 1e-9 rad apart: no pair", border == 0, border, "0");
+
+    // Two triangles on one vertex (0): the far edge of one through the
+    // other, and apart.
+    const auto corner = [](const dealii::Point<3> &c, const dealii::Point<3> &d) {
+      return triangles({{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, c, d}, {{{0, 1, 2}}, {{0, 3, 4}}});
+    };
+    const unsigned int pierce = count(corner({0.5, 0.5, -1}, {0.5, 0.5, 1})),
+                       apart  = count(corner({-1, 0, 1}, {-1, 1, 1})),
+                       inside = count(corner({0.5, 0.2, 0}, {0.2, 0.5, 0})),
+                       beside = count(corner({-1, 0.1, 0}, {-0.1, -1, 0}));
+    check("vertex-sharing pair, one's far edge through the other: one pair", pierce == 1, pierce, "1");
+    check("vertex-sharing pair meeting only at the vertex: no pair", apart == 0, apart, "0");
+    check("vertex-sharing coplanar pair, one inside the other: one pair", inside == 1, inside, "1");
+    check("vertex-sharing coplanar pair side by side: no pair", beside == 0, beside, "0");
+
+    // A zero-area triangle (vertex 2 on edge (0, 1)) beside a good one.
+    const SurfaceMesh sliver = triangles({{0, 0, 0}, {1, 0, 0}, {0.5, 0, 0}, {0.5, 1, 0}}, {{{0, 1, 2}}, {{1, 3, 2}}});
+    const Pairs       bad    = intersecting_triangles(sliver);
+    const std::string said   = describe_intersections(sliver, bad);
+    check("degenerate triangle: reported with its neighbour, named degenerate",
+          bad.size() == 1 && said.find("triangle 1 is degenerate") != std::string::npos, said);
+  }
+
+  void intersect_foam()
+  {
+    // Films at one Plateau border, 120 degrees apart and (valid, sharp)
+    // 0.01 rad apart; two films on top of each other are not.
+    const auto fan = [](const std::vector<double> &angles) {
+      return film_fan({0, 0, 0}, dealii::Tensor<1, 3>({0., 0., 0.1}), angles, 0.1, 4, 4);
+    };
+    const unsigned int y = count(fan({0, 2 * M_PI / 3, 4 * M_PI / 3})), sharp = count(fan({0, 0.01, M_PI}));
+    const unsigned int doubled = count(fan({0, 0, M_PI}));
+    check("three films at a border, 120 degrees apart: no pair", y == 0, y, "0");
+    check("three films at a border, two 0.01 rad apart: no pair", sharp == 0, sharp, "0");
+    check("two films on top of each other at a border: pairs found", doubled > 0, doubled, "> 0");
+
+    // The authors' foam and bubble (benchmark meshes, when present).
+    const std::string ten = shared_mesh("10bubbles.obj"), labels = shared_mesh("10bubbles_flabel.txt");
+    if (!ten.empty() && !labels.empty())
+      {
+        SurfaceMesh foam = read_obj(ten);
+        foam.regions     = read_face_labels(labels, foam.n_triangles());
+        unsigned int n;
+        const double ms = check_ms(foam, n);
+        check("10bubbles.obj (" + std::to_string(foam.n_triangles()) + " triangles): intersecting pairs", n == 0, n,
+              "0");
+        std::printf("TIME one check, 10bubbles.obj: %.1f ms (best of 3)\n", ms);
+        // Two films of the foam made to cross: one vertex moved through the
+        // whole cluster's centre and beyond.
+        foam.vertices[0] = dealii::Point<3>() + 2 * (dealii::Point<3>() - foam.vertices[0]);
+        const unsigned int moved = count(foam);
+        check("10bubbles.obj with a vertex moved across the cluster: pairs found", moved > 0, moved, "> 0");
+      }
+    const std::string giant = shared_mesh("giantBubble.obj");
+    if (!giant.empty())
+      {
+        const SurfaceMesh bubble = read_obj(giant);
+        unsigned int      n;
+        const double      ms = check_ms(bubble, n);
+        check("giantBubble.obj (" + std::to_string(bubble.n_triangles()) + " triangles): intersecting pairs", n == 0,
+              n, "0");
+        std::printf("TIME one check, giantBubble.obj: %.1f ms (best of 3)\n", ms);
+      }
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  return run_cases(argc, argv,
+                   {{"intersect_sphere", intersect_sphere},
+                    {"intersect_two_spheres", intersect_two_spheres},
+                    {"intersect_fold", intersect_fold},
+                    {"intersect_foam", intersect_foam}});
+}
