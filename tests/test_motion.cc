@@ -773,7 +773,7 @@ namespace
   {
     const std::string scene = source_dir + "/prm/double_bubble_merge.prm";
     {
-      Simulation sim(scene, quiet({"Simulation/Stages=normal motion", "Normal motion/Tangential relaxation=0.05",
+      Simulation sim(scene, quiet({"Simulation/Stages=normal motion",
                                    "Images/Interval=0"}));
       bool stopped = false;
       try

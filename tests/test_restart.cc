@@ -412,6 +412,16 @@ namespace
     check("its next checkpoint names the run", !id.empty() && id == sim->identity().run_id,
           id + " vs " + sim->identity().run_id);
   }
+
+  /// Remeshing every step (splits, collapses, flips, smoothing of the
+  /// labelled double bubble moving from its 180-degree start): the
+  /// checkpoint holds the remeshed mesh and the stage's reference length,
+  /// and the resumed run remeshes as the uninterrupted one.
+  void remesh_double_bubble()
+  {
+    bit_identical("double_bubble_merge (remesh every step + semi-implicit normal motion)",
+                  source + "/prm/double_bubble_merge.prm", {"Remeshing/Interval=1"}, 0.002, 20);
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -431,5 +441,6 @@ int main(int argc, char **argv)
                     {"motion_catenoid", motion_catenoid},
                     {"mesh_from_checkpoint", mesh_from_checkpoint},
                     {"damaged", damaged},
-                    {"old_checkpoint", old_checkpoint}});
+                    {"old_checkpoint", old_checkpoint},
+                    {"remesh_double_bubble", remesh_double_bubble}});
 }

@@ -290,6 +290,9 @@ namespace lamella
         film.velocity        = checkpoint->film.velocity;
         film.normal_velocity = checkpoint->film.normal_velocity;
         film.time            = checkpoint->film.time;
+        // A stage that acts before the first step only (remeshing the
+        // input, refusing it) must see that this is not one.
+        film.step = checkpoint->film.step;
       }
     {
       // A remesh before the first step must come before the stages that
@@ -482,18 +485,28 @@ namespace lamella
     /// describe the last valid state, not the broken one.
     struct StepStart
     {
-      explicit StepStart(const FilmState &film)
+      /// @p keep_mesh: a stage may change the mesh (remeshing), so the
+      /// whole mesh is kept to go back to.
+      StepStart(const FilmState &film, bool keep_mesh)
         : thickness(film.thickness), thickness_rate(film.thickness_rate), pressure(film.pressure),
           velocity(film.velocity), normal_velocity(film.normal_velocity),
           air_volume_target(film.air_volume_target), geometry_version(film.geometry_version),
-          report(film.report)
+          topology_version(film.topology_version), report(film.report)
       {
         if (!film.normal_velocity.empty())
           vertices = film.mesh.vertices;
+        if (keep_mesh)
+          mesh = film.mesh;
       }
 
       void restore(FilmState &film) const
       {
+        if (film.topology_version != topology_version && mesh.n_vertices() > 0)
+          {
+            film.mesh = mesh;
+            film.fem  = std::make_unique<SurfaceFEM>(film.mesh);
+            film.topology_version = topology_version;
+          }
         film.thickness         = thickness;
         film.thickness_rate    = thickness_rate;
         film.pressure          = pressure;
@@ -513,7 +526,8 @@ namespace lamella
       std::vector<Tangent>          velocity, normal_velocity;
       std::vector<double>           air_volume_target;
       std::vector<dealii::Point<3>> vertices;
-      unsigned int                  geometry_version;
+      unsigned int                  geometry_version, topology_version;
+      SurfaceMesh                   mesh; ///< only with keep_mesh
       StepReport                    report;
     };
   } // namespace
@@ -613,6 +627,8 @@ namespace lamella
                        {prm.file_name(), prm.file_text(), prm.override_list()}, film, record);
     };
 
+    // A stage that may change the mesh: each step keeps it to go back to.
+    const bool   remeshing = std::find(stage_names.begin(), stage_names.end(), "remesh") != stage_names.end();
     ProgressLine progress_line(steps, progress, film.step);
     Interruption interruption;
     try
@@ -650,7 +666,7 @@ namespace lamella
           {
             film.report = StepReport();
             std::optional<StepStart> start;
-            start.emplace(film);
+            start.emplace(film, remeshing);
             std::string     failure;
             bool            out_of_range = false, evaporated = false;
             for (unsigned int k = 0; k < stages.size() && failure.empty(); ++k)
@@ -669,7 +685,7 @@ namespace lamella
                         diagnostics.follow(film);
                         fields.mesh_changed();
                         film.retired_fem.reset();
-                        start.emplace(film);
+                        start.emplace(film, remeshing);
                       }
                   }
                 catch (const NumericalBreakdown &e)
@@ -684,7 +700,15 @@ namespace lamella
               }
             if (!failure.empty())
               {
+                const unsigned int topology = film.topology_version;
                 start->restore(film);
+                if (film.topology_version != topology)
+                  {
+                    // Back on the mesh from before this step's remesh.
+                    rebuild_stages(stages.size());
+                    diagnostics.follow_fresh(film);
+                    fields.mesh_changed();
+                  }
                 // The stages explain a blow-up from the state before it: a
                 // stability limit, a Courant or Mach number.
                 if (out_of_range)

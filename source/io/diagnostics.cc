@@ -43,6 +43,12 @@ namespace lamella
     vertex_component = std::move(component);
   }
 
+  void Diagnostics::follow_fresh(const FilmState &state)
+  {
+    unsigned int n   = 0;
+    vertex_component = vertex_components(state.mesh, n);
+  }
+
   DiagnosticsRow Diagnostics::measure(const FilmState &state, dealii::Function<3> *exact) const
   {
     DiagnosticsRow row;

@@ -163,7 +163,7 @@ namespace lamella
     // from are kept, so that if it does not, the stop blames the input.
     unsigned int below = 0, worst = 0;
     input_below.clear();
-    for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
+    for (unsigned int t = 0; t < state.mesh.n_triangles() && state.step == 0; ++t)
       if (const double q = triangle_quality(state.mesh, t); q < minimum_quality)
         {
           ++below;

@@ -259,6 +259,23 @@ namespace lamella
     return pairs;
   }
 
+  bool triangles_meet(const std::array<unsigned int, 3> &ia, const std::array<dealii::Point<3>, 3> &a,
+                      const std::array<unsigned int, 3> &ib, const std::array<dealii::Point<3>, 3> &b)
+  {
+    Corners ca, cb;
+    ca.v = ia;
+    cb.v = ib;
+    for (unsigned int k = 0; k < 3; ++k)
+      {
+        ca.p[k] = ExactPoint(a[k][0], a[k][1], a[k][2]);
+        cb.p[k] = ExactPoint(b[k][0], b[k][1], b[k][2]);
+      }
+    if (degenerate(ca) || degenerate(cb))
+      return true;
+    const unsigned int n = shared_first(ca, cb);
+    return meet_beyond_shared(ca, cb, TrianglePlane(ca.p[0], ca.p[1], ca.p[2]), TrianglePlane(cb.p[0], cb.p[1], cb.p[2]), n);
+  }
+
   std::string describe_intersections(const SurfaceMesh &mesh, const std::vector<std::array<unsigned int, 2>> &pairs)
   {
     if (pairs.empty())

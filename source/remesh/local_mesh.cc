@@ -1,5 +1,6 @@
 #include <deal.II/base/exceptions.h>
 
+#include <lamella/remesh/intersections.h>
 #include <lamella/remesh/local_mesh.h>
 
 #include <algorithm>
@@ -41,6 +42,86 @@ namespace lamella
     for (unsigned int i = 0; i < n; ++i)
       origin[i] = i;
     classify();
+    double sum = 0;
+    for (const auto &t : triangles)
+      sum += x[t[0]].distance(x[t[1]]);
+    cell = triangles.empty() ? 1 : std::max(sum / triangles.size(), 1e-300);
+    for (unsigned int t = 0; t < triangles.size(); ++t)
+      enter_grid(t);
+  }
+
+  namespace
+  {
+    std::array<std::int64_t, 6> cell_range(const std::array<dealii::Point<3>, 3> &p, double cell)
+    {
+      std::array<std::int64_t, 6> r;
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          const double lo = std::min({p[0][d], p[1][d], p[2][d]}), hi = std::max({p[0][d], p[1][d], p[2][d]});
+          r[d]     = static_cast<std::int64_t>(std::floor(lo / cell));
+          r[d + 3] = static_cast<std::int64_t>(std::floor(hi / cell));
+        }
+      return r;
+    }
+
+    std::uint64_t cell_key(std::int64_t i, std::int64_t j, std::int64_t k)
+    {
+      return (std::uint64_t(i) * 73856093u) ^ (std::uint64_t(j) * 19349663u) ^ (std::uint64_t(k) * 83492791u);
+    }
+  } // namespace
+
+  void LocalMesh::enter_grid(unsigned int t)
+  {
+    const auto &v = triangles[t];
+    const auto  r = cell_range({{x[v[0]], x[v[1]], x[v[2]]}}, cell);
+    for (auto i = r[0]; i <= r[3]; ++i)
+      for (auto j = r[1]; j <= r[4]; ++j)
+        for (auto k = r[2]; k <= r[5]; ++k)
+          grid[cell_key(i, j, k)].push_back(t);
+  }
+
+  bool LocalMesh::triangle_clear(unsigned int t) const
+  {
+    const auto                         &v = triangles[t];
+    const std::array<dealii::Point<3>, 3> p = {{x[v[0]], x[v[1]], x[v[2]]}};
+    const auto                          r = cell_range(p, cell);
+    std::vector<unsigned int>           seen;
+    for (auto i = r[0]; i <= r[3]; ++i)
+      for (auto j = r[1]; j <= r[4]; ++j)
+        for (auto k = r[2]; k <= r[5]; ++k)
+          if (const auto found = grid.find(cell_key(i, j, k)); found != grid.end())
+            seen.insert(seen.end(), found->second.begin(), found->second.end());
+    std::sort(seen.begin(), seen.end());
+    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+    for (const unsigned int s : seen)
+      {
+        if (s == t || !triangle_alive[s])
+          continue;
+        const auto                         &w = triangles[s];
+        const std::array<dealii::Point<3>, 3> q = {{x[w[0]], x[w[1]], x[w[2]]}};
+        // Boxes first (the grid's entries may be stale or only near).
+        bool apart = false;
+        for (unsigned int d = 0; d < 3 && !apart; ++d)
+          apart = std::max({q[0][d], q[1][d], q[2][d]}) < std::min({p[0][d], p[1][d], p[2][d]}) ||
+                  std::min({q[0][d], q[1][d], q[2][d]}) > std::max({p[0][d], p[1][d], p[2][d]});
+        if (!apart && triangles_meet(v, p, w, q))
+          return false;
+      }
+    return true;
+  }
+
+  void LocalMesh::moved(unsigned int v)
+  {
+    for (const unsigned int t : star[v])
+      enter_grid(t);
+  }
+
+  bool LocalMesh::star_clear(unsigned int v) const
+  {
+    for (const unsigned int t : star[v])
+      if (!triangle_clear(t))
+        return false;
+    return true;
   }
 
   void LocalMesh::classify()
@@ -196,6 +277,7 @@ namespace lamella
     triangle_alive.push_back(1);
     for (const unsigned int i : v)
       star[i].push_back(t);
+    enter_grid(t);
     return t;
   }
 
@@ -206,6 +288,7 @@ namespace lamella
     triangles[t] = v;
     for (const unsigned int i : v)
       star[i].push_back(t);
+    enter_grid(t);
   }
 
   void LocalMesh::remove_triangle(unsigned int t)
@@ -258,7 +341,11 @@ namespace lamella
     // across it.
     if (zip)
       {
-        if (on_edge.size() != 2 || kind[a] == film || kind[b] == film || kind[a] == wire || kind[b] == wire)
+        // Across a film (two of its border vertices), or along a Plateau
+        // border between two junction points (a border that vanishes).
+        const bool across = on_edge.size() == 2 && kind[a] != film && kind[b] != film;
+        const bool along  = on_edge.size() >= 3 && kind[a] == junction && kind[b] == junction;
+        if (!(across || along) || kind[a] == wire || kind[b] == wire)
           return false;
       }
     else if (kind[a] == film)
@@ -401,7 +488,8 @@ namespace lamella
         std::replace(v.begin(), v.end(), a, b);
         set_triangle(t, v);
       }
-    if (star_agrees(b))
+    this->moved(b);
+    if (star_agrees(b) && star_clear(b))
       return true;
     // The films around b no longer agree on their regions (one moved past
     // another at a border): undone.
@@ -474,7 +562,7 @@ namespace lamella
     const auto old1 = triangles[t1], old2 = triangles[t2];
     set_triangle(t1, {{d, b, c}});
     set_triangle(t2, {{c, a, d}});
-    if (!star_agrees(c) || !star_agrees(d))
+    if (!star_agrees(c) || !star_agrees(d) || !triangle_clear(t1) || !triangle_clear(t2))
       {
         set_triangle(t1, old1);
         set_triangle(t2, old2);

@@ -123,19 +123,20 @@ namespace lamella
       return collapses;
     }
 
-    /// T1 where a film is thinner than t1_length: its chords between two
-    /// of its border vertices, shortest first, zipped.
+    /// T1 where a film is thinner than t1_length (its chords between two
+    /// of its border vertices) or a Plateau border shorter (an edge between
+    /// two junction points): shortest first, joined.
     unsigned int zip_thin_films(LocalMesh &mesh, const RemeshSettings &s)
     {
       std::vector<std::pair<double, std::array<unsigned int, 2>>> chords;
       for (const auto &e : live_edges(mesh))
         if (mesh.kind[e[0]] != LocalMesh::film && mesh.kind[e[1]] != LocalMesh::film &&
-            mesh.length(e[0], e[1]) < s.t1_length && mesh.edge_triangles(e[0], e[1]).size() == 2)
+            mesh.length(e[0], e[1]) < s.t1_length)
           chords.push_back({mesh.length(e[0], e[1]), e});
       std::sort(chords.begin(), chords.end());
       unsigned int zips = 0;
       for (const auto &[length, e] : chords)
-        if (mesh.vertex_alive(e[0]) && mesh.vertex_alive(e[1]) && mesh.edge_triangles(e[0], e[1]).size() == 2 &&
+        if (mesh.vertex_alive(e[0]) && mesh.vertex_alive(e[1]) && !mesh.edge_triangles(e[0], e[1]).empty() &&
             mesh.kind[e[0]] != LocalMesh::film && mesh.kind[e[1]] != LocalMesh::film)
           zips += mesh.zip(e[0], e[1], 0, s.split_above * s.target_length);
       return zips;
@@ -232,10 +233,12 @@ namespace lamella
             {
               const double before = probe.worst_quality_at(i);
               probe.x[i] += slide[i];
+              probe.moved(i);
               const double after = probe.worst_quality_at(i);
-              if (!probe.star_agrees(i) || (after < before && after < 0.3))
+              if (!probe.star_agrees(i) || (after < before && after < 0.3) || !probe.star_clear(i))
                 {
                   probe.x[i] -= slide[i];
+                  probe.moved(i);
                   slide[i] = Tangent();
                 }
             }

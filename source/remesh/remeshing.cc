@@ -1,4 +1,8 @@
+#include <lamella/base/errors.h>
+#include <lamella/remesh/intersections.h>
 #include <lamella/remesh/remeshing.h>
+
+#include <chrono>
 
 #include <cmath>
 #include <sstream>
@@ -82,9 +86,9 @@ namespace lamella
     if (settings.adaptive)
       {
         settings.curvature_angle = prm.get_positive("Curvature angle");
-        settings.min_length      = prm.get_positive("Minimum length");
-        settings.max_length      = prm.get_positive("Maximum length");
-        if (!(settings.min_length < settings.max_length))
+        min_length               = prm.get_positive("Minimum length");
+        max_length               = prm.get_positive("Maximum length");
+        if (!(min_length < max_length))
           prm.fail("Maximum length", "must be above Minimum length");
       }
     improve_input  = prm.get_bool("Improve input mesh");
@@ -104,7 +108,19 @@ namespace lamella
       {
         reference_length = state[0];
         events           = static_cast<unsigned int>(state[1]);
+        set_lengths();
       }
+  }
+
+  void Remeshing::set_lengths()
+  {
+    const double scale = unit == "mean edge" ? reference_length : 1.;
+    settings.target_length  = target * scale;
+    settings.t1             = t1;
+    settings.t1_length      = t1_length * settings.target_length;
+    settings.pop_separation = pop_separation * settings.target_length;
+    settings.min_length     = min_length * scale;
+    settings.max_length     = max_length * scale;
   }
 
   void Remeshing::initialize(FilmState &state, double)
@@ -113,16 +129,7 @@ namespace lamella
     // its checkpoint in restore_carried_state).
     if (reference_length == 0)
       reference_length = mean_edge_length(state.mesh);
-    const double scale = unit == "mean edge" ? reference_length : 1.;
-    settings.target_length  = target * scale;
-    settings.t1             = t1;
-    settings.t1_length      = t1_length * settings.target_length;
-    settings.pop_separation = pop_separation * settings.target_length;
-    if (settings.adaptive)
-      {
-        settings.min_length *= scale;
-        settings.max_length *= scale;
-      }
+    set_lengths();
     if (improve_input && state.step == 0 && events == 0)
       run(state, input_passes, true);
   }
@@ -135,6 +142,19 @@ namespace lamella
     seconds["edit"] += last.seconds_edit;
     seconds["rebuild"] += last.seconds_rebuild;
     seconds["transfer"] += last.seconds_transfer;
+    if (check_intersections)
+      {
+        // Exact predicates on the remeshed surface: a film that passed
+        // through another (in the motion since the last remesh, or in this
+        // one) stops the run here, before anything is written from it.
+        const auto start = std::chrono::steady_clock::now();
+        const auto pairs = intersecting_triangles(state.mesh);
+        seconds["intersection check"] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (!pairs.empty())
+          throw NumericalBreakdown("the surface intersects itself after remeshing: " +
+                                   describe_intersections(state.mesh, pairs) +
+                                   " (a film passed through another: try a smaller time step)");
+      }
     state.report.remesh_edits += last.splits + last.collapses + last.flips;
     state.report.t1_events += last.pops + last.zips;
     ++events;

@@ -213,9 +213,15 @@ namespace lamella
       std::vector<unsigned int> touched = chain;
       touched.insert(touched.end(), copy.begin(), copy.end());
       for (const unsigned int v : touched)
-        for (const unsigned int w : mesh.neighbours(v))
-          if (!mesh.regions_agree(v, w))
+        mesh.moved(v);
+      for (const unsigned int v : touched)
+        {
+          for (const unsigned int w : mesh.neighbours(v))
+            if (!mesh.regions_agree(v, w))
+              return false;
+          if (!mesh.star_clear(v))
             return false;
+        }
       return true;
     }
   } // namespace

@@ -58,6 +58,9 @@ namespace lamella
     /// After a change of the mesh (state.topology_version): each vertex
     /// takes the component of the vertex it came from (state.vertex_origin).
     void follow(const FilmState &state);
+    /// The components numbered afresh from the mesh (a step undone back
+    /// onto the mesh before a remesh).
+    void follow_fresh(const FilmState &state);
     const std::vector<double> &initial_masses() const { return initial_mass; }
 
     /// Starts diagnostics.csv with its header. Rows are flushed as they are

@@ -23,6 +23,12 @@ namespace lamella
   std::vector<std::array<unsigned int, 2>> intersecting_triangles(const SurfaceMesh &mesh,
                                                                   unsigned int max_pairs = 16);
 
+  /// The pair test alone, for a local check after an edit: triangles with
+  /// vertex numbers @p ia, @p ib at points @p a, @p b meet beyond the
+  /// vertices they share (as above; a degenerate one always counts).
+  bool triangles_meet(const std::array<unsigned int, 3> &ia, const std::array<dealii::Point<3>, 3> &a,
+                      const std::array<unsigned int, 3> &ib, const std::array<dealii::Point<3>, 3> &b);
+
   /// One line naming the first pair (triangle numbers from 1, as in the
   /// mesh file) and roughly the point where they meet, and how many more
   /// pairs there are; "" if @p pairs is empty.

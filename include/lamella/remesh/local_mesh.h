@@ -3,6 +3,8 @@
 #include <lamella/physics/film_state.h>
 
 #include <array>
+#include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace lamella
@@ -67,10 +69,11 @@ namespace lamella
     /// (see can_collapse) of quality at least @p min_quality where it was
     /// worse before; @p max_length bounds the edges it makes.
     bool collapse(unsigned int a, unsigned int b, double min_quality, double max_length);
-    /// T1, the direction that removes a film where it is thinner than a
-    /// threshold: joins two vertices of its Plateau borders (or junction
-    /// points) across the film. Where it zips along, two borders become
-    /// one edge of four films, which pop_four_film_edges() then resolves.
+    /// T1, the direction that removes a film or a border: joins two
+    /// vertices of a film's Plateau borders across the film where it is
+    /// thinner than a threshold (where it zips along, two borders become
+    /// one edge of four films, which pop_four_film_edges() then resolves),
+    /// or the two junction points of a Plateau border that vanishes.
     bool zip(unsigned int a, unsigned int b, double min_quality, double max_length);
     /// Flips a film edge (two triangles of one film) if that raises the
     /// worse triangle's quality and the film is flat there within
@@ -106,6 +109,13 @@ namespace lamella
     bool   star_agrees(unsigned int v) const;
     /// The worst shape quality of the triangles at v.
     double worst_quality_at(unsigned int v) const;
+    /// No triangle at v meets another triangle of the surface beyond what
+    /// they share (exact predicates, near ones from a grid): an edit that
+    /// would push a film through its neighbour is undone.
+    bool   star_clear(unsigned int v) const;
+    /// Vertex v was moved: its triangles are entered in the grid again.
+    void   moved(unsigned int v);
+    bool   triangle_clear(unsigned int t) const;
 
   private:
     bool can_collapse(unsigned int a, unsigned int b, const dealii::Point<3> &p, double min_quality,
@@ -119,6 +129,11 @@ namespace lamella
     dealii::types::boundary_id               default_wire_id;
     bool                                     labelled;
     std::vector<char>                        triangle_alive;
+    /// Triangles by the grid cells their boxes touch (cell size: the input's
+    /// mean edge); stale entries are skipped when read.
+    double                                                       cell = 1;
+    std::unordered_map<std::uint64_t, std::vector<unsigned int>> grid;
+    void                                                         enter_grid(unsigned int t);
     std::vector<std::vector<unsigned int>>   star; ///< live triangles per vertex
   };
 

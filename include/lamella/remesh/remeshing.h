@@ -31,9 +31,12 @@ namespace lamella
 
   private:
     void run(FilmState &state, unsigned int passes, bool first);
+    /// The lengths in metres from the reference length and the unit.
+    void set_lengths();
 
     RemeshSettings settings;
     double         target = 1, reference_length = 0, pop_separation = 0.25, t1_length = 0.2;
+    double         min_length = 0, max_length = 0;
     std::string    unit = "mean edge";
     unsigned int   interval = 1, input_passes = 4, events = 0;
     double         minimum_quality = 0.3;
