@@ -88,8 +88,8 @@ set_tests_properties(test_remesh.ten_bubbles_plateau PROPERTIES SKIP_RETURN_CODE
 # argument with one line, without running anything or writing doc/data.
 # (test_fem.debug is test_fem's source again, and 4 s per start under ASan.)
 set(LAMELLA_PROGRAMS lamella lamella-benchmark lamella-flow-benchmark lamella-foam-benchmark
-  lamella-motion-benchmark lamella-long-run test_fem test_waves test_flow test_advection test_foam
-  test_output test_motion test_remesh test_restart test_interference_colour test_render
+  lamella-motion-benchmark lamella-remesh-benchmark lamella-long-run test_fem test_waves test_flow test_advection test_foam
+  test_output test_motion test_remesh test_remesh_checks test_restart test_interference_colour test_render
   fuzz_replay_obj fuzz_replay_gmsh fuzz_replay_parameters fuzz_replay_face_labels)
 list(TRANSFORM LAMELLA_PROGRAMS REPLACE "(.+)" "$<TARGET_FILE:\\1>")
 add_test(NAME program_arguments

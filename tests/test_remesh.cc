@@ -218,13 +218,15 @@ namespace
     s.t1             = true;
     s.t1_length      = 0.2 * s.target_length;
     s.pop_separation = 0.25 * s.target_length;
+    s.check_intersections = true;
     const auto         clock = std::chrono::steady_clock::now();
     const RemeshReport r     = remesh(state, s);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
     const PlateauCounts after = count_plateau(state.mesh);
     std::cout << "10bubbles: " << r.pops << " T1 pops, " << r.splits << " splits, " << r.collapses << " collapses, "
               << r.flips << " flips, " << r.zips << " zips in " << seconds << " s (edit " << r.seconds_edit << ", rebuild "
-              << r.seconds_rebuild << ", transfer " << r.seconds_transfer << "); border edges without three films "
+              << r.seconds_rebuild << ", transfer " << r.seconds_transfer << ", check " << r.seconds_check
+              << (r.careful ? ", made again with every edit checked" : "") << "); border edges without three films "
               << before.borders_other << " -> " << after.borders_other << ", junctions without four borders "
               << before.junctions_other << " -> " << after.junctions_other << "\n";
     check("10bubbles input: border edges without three films", before.borders_other == 43, before.borders_other, "43");

@@ -804,6 +804,7 @@ namespace lamella
               summary.diagnosis = failure.what();
             }
         }
+    last_summary = summary;
     if (summary.status == "numerical breakdown")
       throw NumericalBreakdown(summary.diagnosis);
     if (summary.status == "film evaporated")

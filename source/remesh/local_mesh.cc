@@ -42,12 +42,19 @@ namespace lamella
     for (unsigned int i = 0; i < n; ++i)
       origin[i] = i;
     classify();
+  }
+
+  void LocalMesh::check_clearance()
+  {
+    clearance = true;
     double sum = 0;
     for (const auto &t : triangles)
       sum += x[t[0]].distance(x[t[1]]);
     cell = triangles.empty() ? 1 : std::max(sum / triangles.size(), 1e-300);
+    grid.clear();
     for (unsigned int t = 0; t < triangles.size(); ++t)
-      enter_grid(t);
+      if (triangle_alive[t])
+        enter_grid(t);
   }
 
   namespace
@@ -72,6 +79,8 @@ namespace lamella
 
   void LocalMesh::enter_grid(unsigned int t)
   {
+    if (!clearance)
+      return;
     const auto &v = triangles[t];
     const auto  r = cell_range({{x[v[0]], x[v[1]], x[v[2]]}}, cell);
     for (auto i = r[0]; i <= r[3]; ++i)
@@ -82,6 +91,8 @@ namespace lamella
 
   bool LocalMesh::triangle_clear(unsigned int t) const
   {
+    if (!clearance)
+      return true;
     const auto                         &v = triangles[t];
     const std::array<dealii::Point<3>, 3> p = {{x[v[0]], x[v[1]], x[v[2]]}};
     const auto                          r = cell_range(p, cell);
@@ -126,14 +137,24 @@ namespace lamella
 
   void LocalMesh::classify()
   {
-    std::map<std::array<unsigned int, 2>, unsigned int> valence;
+    std::vector<std::array<unsigned int, 2>> edges;
     for (unsigned int t = 0; t < triangles.size(); ++t)
       if (triangle_alive[t])
         for (unsigned int k = 0; k < 3; ++k)
           {
             const unsigned int a = triangles[t][k], b = triangles[t][(k + 1) % 3];
-            ++valence[{{std::min(a, b), std::max(a, b)}}];
+            edges.push_back({{std::min(a, b), std::max(a, b)}});
           }
+    std::sort(edges.begin(), edges.end());
+    std::vector<std::pair<std::array<unsigned int, 2>, unsigned int>> valence;
+    for (unsigned int i = 0; i < edges.size();)
+      {
+        unsigned int j = i;
+        while (j < edges.size() && edges[j] == edges[i])
+          ++j;
+        valence.emplace_back(edges[i], j - i);
+        i = j;
+      }
     std::vector<unsigned int> borders(x.size(), 0), wires(x.size(), 0);
     // A border vertex sits between two border edges of one valence (the same
     // films); anything else where borders meet or end is a junction point.

@@ -1,5 +1,6 @@
 #include <lamella/physics/film_forces.h>
 #include <lamella/physics/surface_motion.h>
+#include <lamella/remesh/intersections.h>
 #include <lamella/remesh/local_mesh.h>
 #include <lamella/remesh/remesher.h>
 #include <lamella/remesh/t1.h>
@@ -175,107 +176,156 @@ namespace lamella
     return worst;
   }
 
+  namespace
+  {
+    /// One remesh of @p state (see remesh()); with @p careful every edit
+    /// and every smoothing move is checked for clearance (exact predicates
+    /// against the triangles near it) and undone where it would make the
+    /// surface intersect.
+    RemeshReport remesh_once(FilmState &state, const RemeshSettings &settings, bool careful,
+                             const std::vector<unsigned int> &old_component, const std::vector<double> &old_liquid)
+    {
+      RemeshReport report;
+      auto         start          = Clock::now();
+      report.worst_quality_before = worst_quality(state.mesh);
+
+      LocalMesh mesh(state);
+      if (careful)
+        mesh.check_clearance();
+      if (settings.t1)
+        report.pops += pop_four_film_edges(mesh, settings.pop_separation);
+      for (unsigned int pass = 0; pass < settings.passes; ++pass)
+        {
+          report.splits += split_long_edges(mesh, settings);
+          report.collapses += collapse_short_edges(mesh, settings);
+          if (settings.t1)
+            report.zips += zip_thin_films(mesh, settings);
+          report.flips += flip_edges(mesh, settings);
+        }
+      // What the zips closed, popped in the same remesh.
+      if (settings.t1 && report.zips > 0)
+        report.pops += pop_four_film_edges(mesh, settings.pop_separation);
+      report.seconds_edit = since(start);
+      // Without edits the mesh only slides (below): no rebuild, no change of
+      // topology for the other stages.
+      if (report.changed())
+        {
+          mesh.write(state);
+          start             = Clock::now();
+          state.retired_fem = std::move(state.fem);
+          state.fem         = std::make_unique<SurfaceFEM>(state.mesh);
+          report.seconds_rebuild = since(start);
+        }
+      else
+        {
+          state.vertex_origin.resize(state.mesh.n_vertices());
+          for (unsigned int v = 0; v < state.mesh.n_vertices(); ++v)
+            state.vertex_origin[v] = v;
+        }
+
+      start = Clock::now();
+      unsigned int n_new = 0;
+      const auto   new_component = vertex_components(state.mesh, n_new);
+      if (settings.smoothing > 0)
+        {
+          // The smoothing slides the mesh along the film: the fields are
+          // re-sampled, not stretched (move_surface). A vertex whose slide
+          // would turn a film past another at a border, or make a triangle
+          // worse than it was (and below 0.3), stays.
+          const NormalSpaces   spaces(state);
+          std::vector<Tangent> slide = tangential_relaxation(state, spaces, settings.smoothing);
+          LocalMesh            probe(state);
+          if (careful)
+            probe.check_clearance();
+          for (unsigned int i = 0; i < slide.size(); ++i)
+            if (slide[i].norm_square() > 0)
+              {
+                const double before = probe.worst_quality_at(i);
+                probe.x[i] += slide[i];
+                probe.moved(i);
+                const double after = probe.worst_quality_at(i);
+                if (!probe.star_agrees(i) || (after < before && after < 0.3) || !probe.star_clear(i))
+                  {
+                    probe.x[i] -= slide[i];
+                    probe.moved(i);
+                    slide[i] = Tangent();
+                  }
+              }
+          const auto at = state.mesh.vertices;
+          move_surface(state, at, &slide, &new_component, n_new);
+        }
+      // Each component's liquid back to what it was before the remesh.
+      std::vector<unsigned int> old_of_new(n_new, 0);
+      for (unsigned int v = 0; v < state.mesh.n_vertices(); ++v)
+        old_of_new[new_component[v]] = old_component[state.vertex_origin[v]];
+      const auto liquid = component_masses(state, new_component, n_new);
+      std::vector<double> factor(n_new, 1.);
+      for (unsigned int c = 0; c < n_new; ++c)
+        if (liquid[c] > 0)
+          {
+            factor[c]                = old_liquid[old_of_new[c]] / liquid[c];
+            report.liquid_correction = std::max(report.liquid_correction, std::abs(factor[c] - 1));
+          }
+      for (unsigned int v = 0; v < state.mesh.n_vertices(); ++v)
+        state.thickness[v] *= factor[new_component[v]];
+      // The P0 velocity in its (new) triangle's plane, its speed kept.
+      for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
+        {
+          const Tangent &n     = state.fem->cell_normals()[t];
+          const double   speed = state.velocity[t].norm();
+          Tangent        u     = state.velocity[t] - (state.velocity[t] * n) * n;
+          if (const double length = u.norm(); length > 0)
+            state.velocity[t] = (speed / length) * u;
+        }
+      if (report.changed())
+        {
+          ++state.topology_version;
+          ++state.geometry_version;
+        }
+      report.worst_quality_after = worst_quality(state.mesh);
+      report.seconds_transfer    = since(start);
+      return report;
+    }
+  } // namespace
+
   RemeshReport remesh(FilmState &state, const RemeshSettings &settings)
   {
-    RemeshReport report;
-    auto         start          = Clock::now();
-    report.worst_quality_before = worst_quality(state.mesh);
     unsigned int n_old = 0;
     const auto   old_component = vertex_components(state.mesh, n_old);
     const auto   old_liquid    = component_masses(state, old_component, n_old);
-
-    LocalMesh mesh(state);
-    if (settings.t1)
-      report.pops += pop_four_film_edges(mesh, settings.pop_separation);
-    for (unsigned int pass = 0; pass < settings.passes; ++pass)
-      {
-        report.splits += split_long_edges(mesh, settings);
-        report.collapses += collapse_short_edges(mesh, settings);
-        if (settings.t1)
-          report.zips += zip_thin_films(mesh, settings);
-        report.flips += flip_edges(mesh, settings);
-      }
-    // What the zips closed, popped in the same remesh.
-    if (settings.t1 && report.zips > 0)
-      report.pops += pop_four_film_edges(mesh, settings.pop_separation);
-    report.seconds_edit = since(start);
-    // Without edits the mesh only slides (below): no rebuild, no change of
-    // topology for the other stages.
-    if (report.changed())
-      {
-        mesh.write(state);
-        start             = Clock::now();
-        state.retired_fem = std::move(state.fem);
-        state.fem         = std::make_unique<SurfaceFEM>(state.mesh);
-        report.seconds_rebuild = since(start);
-      }
-    else
-      {
-        state.vertex_origin.resize(state.mesh.n_vertices());
-        for (unsigned int v = 0; v < state.mesh.n_vertices(); ++v)
-          state.vertex_origin[v] = v;
-      }
-
-    start = Clock::now();
-    unsigned int n_new = 0;
-    const auto   new_component = vertex_components(state.mesh, n_new);
-    if (settings.smoothing > 0)
-      {
-        // The smoothing slides the mesh along the film: the fields are
-        // re-sampled, not stretched (move_surface). A vertex whose slide
-        // would turn a film past another at a border, or make a triangle
-        // worse than it was (and below 0.3), stays.
-        const NormalSpaces   spaces(state);
-        std::vector<Tangent> slide = tangential_relaxation(state, spaces, settings.smoothing);
-        LocalMesh            probe(state);
-        for (unsigned int i = 0; i < slide.size(); ++i)
-          if (slide[i].norm_square() > 0)
-            {
-              const double before = probe.worst_quality_at(i);
-              probe.x[i] += slide[i];
-              probe.moved(i);
-              const double after = probe.worst_quality_at(i);
-              if (!probe.star_agrees(i) || (after < before && after < 0.3) || !probe.star_clear(i))
-                {
-                  probe.x[i] -= slide[i];
-                  probe.moved(i);
-                  slide[i] = Tangent();
-                }
-            }
-        const auto at = state.mesh.vertices;
-        move_surface(state, at, &slide, &new_component, n_new);
-      }
-    // Each component's liquid back to what it was before the remesh.
-    std::vector<unsigned int> old_of_new(n_new, 0);
-    for (unsigned int v = 0; v < state.mesh.n_vertices(); ++v)
-      old_of_new[new_component[v]] = old_component[state.vertex_origin[v]];
-    const auto liquid = component_masses(state, new_component, n_new);
-    std::vector<double> factor(n_new, 1.);
-    for (unsigned int c = 0; c < n_new; ++c)
-      if (liquid[c] > 0)
-        {
-          factor[c]                = old_liquid[old_of_new[c]] / liquid[c];
-          report.liquid_correction = std::max(report.liquid_correction, std::abs(factor[c] - 1));
-        }
-    for (unsigned int v = 0; v < state.mesh.n_vertices(); ++v)
-      state.thickness[v] *= factor[new_component[v]];
-    // The P0 velocity in its (new) triangle's plane, its speed kept.
-    for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
-      {
-        const Tangent &n     = state.fem->cell_normals()[t];
-        const double   speed = state.velocity[t].norm();
-        Tangent        u     = state.velocity[t] - (state.velocity[t] * n) * n;
-        if (const double length = u.norm(); length > 0)
-          state.velocity[t] = (speed / length) * u;
-      }
-    if (report.changed())
-      {
-        ++state.topology_version;
-        ++state.geometry_version;
-      }
-    report.worst_quality_after = worst_quality(state.mesh);
-    report.seconds_transfer    = since(start);
+    // Fast first: the edits without clearance checks, then one exact check
+    // of the whole surface. Only if that finds the remesh made it intersect
+    // (it did not before) is the remesh made again from the same state with
+    // every edit checked (measured on giantBubble: 1.05 s an event with the
+    // checks on every edit, doc/remeshing.md).
+    const SurfaceMesh          mesh     = state.mesh;
+    const Vector               h        = state.thickness, rate = state.thickness_rate, pressure = state.pressure;
+    const std::vector<Tangent> velocity = state.velocity, normal_velocity = state.normal_velocity;
+    const auto                 clock    = Clock::now();
+    RemeshReport               report   = remesh_once(state, settings, false, old_component, old_liquid);
+    if (!settings.check_intersections)
+      return report;
+    auto check_start     = Clock::now();
+    report.intersections = intersecting_triangles(state.mesh);
+    report.seconds_check = since(check_start);
+    if (report.intersections.empty() || !intersecting_triangles(mesh, 1).empty())
+      return report;
+    state.mesh            = mesh;
+    state.fem             = std::make_unique<SurfaceFEM>(state.mesh);
+    state.thickness       = h;
+    state.thickness_rate  = rate;
+    state.pressure        = pressure;
+    state.velocity        = velocity;
+    state.normal_velocity = normal_velocity;
+    const double first    = since(clock);
+    report                = remesh_once(state, settings, true, old_component, old_liquid);
+    report.careful        = true;
+    report.seconds_edit += first;
+    check_start          = Clock::now();
+    report.intersections = intersecting_triangles(state.mesh);
+    report.seconds_check = since(check_start);
     return report;
   }
+
 
 } // namespace lamella

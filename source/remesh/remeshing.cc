@@ -121,6 +121,7 @@ namespace lamella
     settings.pop_separation = pop_separation * settings.target_length;
     settings.min_length     = min_length * scale;
     settings.max_length     = max_length * scale;
+    settings.check_intersections = check_intersections;
   }
 
   void Remeshing::initialize(FilmState &state, double)
@@ -142,19 +143,13 @@ namespace lamella
     seconds["edit"] += last.seconds_edit;
     seconds["rebuild"] += last.seconds_rebuild;
     seconds["transfer"] += last.seconds_transfer;
-    if (check_intersections)
-      {
-        // Exact predicates on the remeshed surface: a film that passed
-        // through another (in the motion since the last remesh, or in this
-        // one) stops the run here, before anything is written from it.
-        const auto start = std::chrono::steady_clock::now();
-        const auto pairs = intersecting_triangles(state.mesh);
-        seconds["intersection check"] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (!pairs.empty())
-          throw NumericalBreakdown("the surface intersects itself after remeshing: " +
-                                   describe_intersections(state.mesh, pairs) +
-                                   " (a film passed through another: try a smaller time step)");
-      }
+    seconds["intersection check"] += last.seconds_check;
+    // A film that passed through another (in the motion since the last
+    // remesh) stops the run here, before anything is written from it.
+    if (!last.intersections.empty())
+      throw NumericalBreakdown("the surface intersects itself after remeshing: " +
+                               describe_intersections(state.mesh, last.intersections) +
+                               " (a film passed through another: try a smaller time step)");
     state.report.remesh_edits += last.splits + last.collapses + last.flips;
     state.report.t1_events += last.pops + last.zips;
     ++events;

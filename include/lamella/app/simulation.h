@@ -70,6 +70,9 @@ namespace lamella
     /// the current step with a checkpoint (if configured) and RunInterrupted;
     /// a file that cannot be written ends it with OutputError.
     RunSummary run();
+    /// What the last run() ended with, also when it threw (a benchmark that
+    /// reports how far a run got and its cost per step until then).
+    const RunSummary &summary() const { return last_summary; }
 
     /// Called after every completed step (outputs and checkpoint done), for
     /// programs that sample a run as it goes (benchmarks/long_run.cc).
@@ -131,5 +134,6 @@ namespace lamella
     std::vector<std::string>   resume_notes;
     std::string                resumed_from; ///< the checkpoint file, when resuming
     std::unique_ptr<RunRecord> resumed;      ///< its record of the run so far
+    RunSummary                 last_summary;
   };
 } // namespace lamella

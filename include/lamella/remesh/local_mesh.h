@@ -115,6 +115,10 @@ namespace lamella
     bool   star_clear(unsigned int v) const;
     /// Vertex v was moved: its triangles are entered in the grid again.
     void   moved(unsigned int v);
+    /// From now on every collapse, flip and T1 is checked for clearance
+    /// (builds the grid); off by default (remesh() checks the whole
+    /// surface once and comes back with this on only if it must).
+    void   check_clearance();
     bool   triangle_clear(unsigned int t) const;
 
   private:
@@ -132,6 +136,7 @@ namespace lamella
     /// Triangles by the grid cells their boxes touch (cell size: the input's
     /// mean edge); stale entries are skipped when read.
     double                                                       cell = 1;
+    bool                                                         clearance = false;
     std::unordered_map<std::uint64_t, std::vector<unsigned int>> grid;
     void                                                         enter_grid(unsigned int t);
     std::vector<std::vector<unsigned int>>   star; ///< live triangles per vertex

@@ -2,6 +2,7 @@
 
 #include <lamella/physics/film_state.h>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,8 @@ namespace lamella
     bool         t1             = false;
     double       t1_length      = 0;
     double       pop_separation = 0;
+    /// Check the remeshed surface for intersections (exact predicates).
+    bool         check_intersections = false;
   };
 
   /// What one remesh did, and what it cost.
@@ -43,7 +46,12 @@ namespace lamella
     /// max over components |put-back factor - 1|: how much liquid the
     /// edits themselves moved (the sampled fields' change of integral).
     double       liquid_correction = 0;
-    double       seconds_edit = 0, seconds_rebuild = 0, seconds_transfer = 0;
+    double       seconds_edit = 0, seconds_rebuild = 0, seconds_transfer = 0, seconds_check = 0;
+    /// With check_intersections: the pairs that intersect after the remesh
+    /// (empty: none), and whether the remesh had to be made again with
+    /// every edit checked for clearance.
+    std::vector<std::array<unsigned int, 2>> intersections;
+    bool                                     careful = false;
     bool         changed() const { return splits + collapses + flips + zips + pops > 0; }
   };
 
@@ -59,7 +67,9 @@ namespace lamella
   /// follows its triangle (a split's halves, a flip's area-weighted mean),
   /// turned into the new plane; the normal velocity is carried per vertex.
   /// With settings.t1 also the T1 transitions. Counts the change in
-  /// state.topology_version.
+  /// state.topology_version. With settings.check_intersections, a remesh
+  /// that would make a clear surface intersect is made again with every
+  /// edit checked for clearance (undone where it would intersect).
   RemeshReport remesh(FilmState &state, const RemeshSettings &settings);
 
 } // namespace lamella
