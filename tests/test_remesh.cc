@@ -188,6 +188,46 @@ namespace
       }
   }
 
+  /// The P0 velocity follows its triangle through the edits and is turned
+  /// into the new triangle's plane with its speed kept: a solid-body
+  /// rotation on a sphere stays tangent (to round-off) and close to the
+  /// rotation at each new centroid (an O(h) error: a triangle keeps its
+  /// parent's value).
+  void velocity_transfer()
+  {
+    const Tangent omega{{0, 0, 2}};
+    FilmState     state = film_on(icosphere({0, 0, 0}, 0.02, 12), [](const dealii::Point<3> &) { return 500e-9; });
+    const auto    rotation = [&](unsigned int t) {
+      const auto  &v = state.mesh.triangles[t];
+      const Tangent c = (state.mesh.vertices[v[0]] + state.mesh.vertices[v[1]] + state.mesh.vertices[v[2]]) / 3.;
+      const Tangent n = state.fem->cell_normals()[t];
+      Tangent       u = dealii::cross_product_3d(omega, c);
+      return u - (u * n) * n;
+    };
+    for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
+      state.velocity[t] = rotation(t);
+    std::mt19937                           random(31);
+    std::uniform_real_distribution<double> target(0.6, 1.5);
+    const double                           mean = mean_edge_length(state.mesh);
+    for (unsigned int k = 0; k < 8; ++k)
+      {
+        RemeshSettings s;
+        s.target_length = target(random) * mean;
+        s.passes        = 1;
+        remesh(state, s);
+      }
+    double normal = 0, error = 0;
+    for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
+      {
+        const Tangent &u = state.velocity[t];
+        normal           = std::max(normal, std::abs(u * state.fem->cell_normals()[t]) / u.norm());
+        error            = std::max(error, (u - rotation(t)).norm() / (omega.norm() * 0.02));
+      }
+    check("rotation on a remeshed sphere: velocity in its triangle's plane", normal < 1e-12, normal, "< 1e-12 of |u|");
+    check("rotation on a remeshed sphere: against the rotation at the new centroids", error < 0.15, error,
+          "< 0.15 of omega R (a triangle keeps its parent's value)");
+  }
+
   /// The authors' 10bubbles.obj (read from ../shared/meshes, never copied):
   /// 43 edges where four films meet and triangles of quality 0.0175. The
   /// input remesh with T1 pops must leave three films on every border edge,
@@ -279,5 +319,6 @@ int main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   return run_cases(argc, argv, {{"transfer_sampling", transfer_sampling},
                                 {"liquid_through_edits", liquid_through_edits},
+                                {"velocity_transfer", velocity_transfer},
                                 {"ten_bubbles_plateau", ten_bubbles_plateau}});
 }

@@ -189,6 +189,15 @@ namespace lamella
     return out;
   }
 
+  unsigned int LocalMesh::lowest_triangle_on(unsigned int a, unsigned int b) const
+  {
+    unsigned int lowest = dealii::numbers::invalid_unsigned_int;
+    for (const unsigned int t : star[a])
+      if (t < lowest && (triangles[t][0] == b || triangles[t][1] == b || triangles[t][2] == b))
+        lowest = t;
+    return lowest;
+  }
+
   std::vector<unsigned int> LocalMesh::neighbours(unsigned int a) const
   {
     std::vector<unsigned int> out;

@@ -17,19 +17,21 @@ namespace lamella
     using Clock = std::chrono::steady_clock;
     double since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-    /// Every live edge once, as (a, b) with a < b.
+    /// Every live edge once, as (a, b) with a < b, in the order of the
+    /// first triangle that has it (no sort: a triangle lists an edge when
+    /// it is the lowest-numbered live triangle on it).
     std::vector<std::array<unsigned int, 2>> live_edges(const LocalMesh &mesh)
     {
       std::vector<std::array<unsigned int, 2>> edges;
+      edges.reserve(2 * mesh.n_triangles());
       for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
         if (mesh.alive(t))
           for (unsigned int k = 0; k < 3; ++k)
             {
               const unsigned int a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
-              edges.push_back({{std::min(a, b), std::max(a, b)}});
+              if (mesh.lowest_triangle_on(a, b) == t)
+                edges.push_back({{std::min(a, b), std::max(a, b)}});
             }
-      std::sort(edges.begin(), edges.end());
-      edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
       return edges;
     }
 

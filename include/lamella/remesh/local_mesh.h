@@ -44,6 +44,8 @@ namespace lamella
 
     /// The live triangles on edge (a, b).
     std::vector<unsigned int> edge_triangles(unsigned int a, unsigned int b) const;
+    /// The lowest-numbered live triangle on edge (a, b).
+    unsigned int              lowest_triangle_on(unsigned int a, unsigned int b) const;
     /// The vertices joined to @p a by an edge.
     std::vector<unsigned int> neighbours(unsigned int a) const;
     double                    length(unsigned int a, unsigned int b) const { return x[a].distance(x[b]); }
