@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <random>
+#include <set>
 
 using namespace lamella;
 using namespace lamella::testing;
@@ -214,6 +215,7 @@ namespace
         RemeshSettings s;
         s.target_length = target(random) * mean;
         s.passes        = 1;
+        s.smoothing     = 0; // the smoothing's slide turns the velocity too
         remesh(state, s);
       }
     double normal = 0, error = 0;
@@ -226,6 +228,51 @@ namespace
     check("rotation on a remeshed sphere: velocity in its triangle's plane", normal < 1e-12, normal, "< 1e-12 of |u|");
     check("rotation on a remeshed sphere: against the rotation at the new centroids", error < 0.15, error,
           "< 0.15 of omega R (a triangle keeps its parent's value)");
+  }
+
+  /// T1 pop of a straight edge where four films meet, at 0, 0.5, pi and
+  /// pi + 0.5 rad about it (regions 1..4 in the gaps after each): the two
+  /// pairs 0.5 rad apart pull hardest, so they become the two new borders
+  /// and the new film separates the wide gaps, regions 2 and 4.
+  void t1_pairing()
+  {
+    SurfaceMesh mesh = film_fan({0, 0, 0}, Tangent{{0, 0, 0.05}}, {0, 0.5, M_PI, M_PI + 0.5}, 0.04, 6, 8);
+    // Film k's normal turns clockwise about the border: behind it is the
+    // gap after it (counter-clockwise), in front the gap before it.
+    const unsigned int per_film = mesh.n_triangles() / 4;
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      {
+        const int k     = t / per_film;
+        mesh.regions[t] = {{k + 1, (k + 3) % 4 + 1}};
+      }
+    // (Not validate_and_orient: it wants closed regions, and these films
+    // end on wires. The generator orients every film consistently.)
+    FilmState      state = film_on(mesh, [](const dealii::Point<3> &) { return 500e-9; });
+    RemeshSettings s;
+    s.target_length  = mean_edge_length(state.mesh);
+    s.passes         = 0;
+    s.smoothing      = 0;
+    s.t1             = true;
+    s.pop_separation = 0.002;
+    const RemeshReport  r      = remesh(state, s);
+    const PlateauCounts counts = count_plateau(state.mesh);
+    std::set<std::array<int, 2>> new_film;
+    for (unsigned int t = mesh.n_triangles(); t < state.mesh.n_triangles(); ++t)
+      new_film.insert(std::array<int, 2>{{std::min(state.mesh.regions[t][0], state.mesh.regions[t][1]),
+                                          std::max(state.mesh.regions[t][0], state.mesh.regions[t][1])}});
+    check("four films on one edge: one chain popped", r.pops == 1, r.pops, "1");
+    check("four films on one edge: no edge of four films left", counts.borders_other == 0, counts.borders_other, "0");
+    const bool wide = new_film.size() == 1 && *new_film.begin() == std::array<int, 2>{{2, 4}};
+    check("four films on one edge: the new film separates the wide gaps (regions 2 and 4)", wide,
+          new_film.empty() ? std::string("none") :
+                             std::to_string((*new_film.begin())[0]) + " | " + std::to_string((*new_film.begin())[1]));
+    // The regions agree in the films' order about every edge.
+    const LocalMesh popped(state);
+    unsigned int    disagree = 0;
+    for (unsigned int t = 0; t < popped.n_triangles(); ++t)
+      for (unsigned int k = 0; k < 3; ++k)
+        disagree += !popped.regions_agree(popped.triangles[t][k], popped.triangles[t][(k + 1) % 3]);
+    check("four films on one edge: labels agree with the order about every edge", disagree == 0, disagree, "0");
   }
 
   /// The authors' 10bubbles.obj (read from ../shared/meshes, never copied):
@@ -320,5 +367,6 @@ int main(int argc, char **argv)
   return run_cases(argc, argv, {{"transfer_sampling", transfer_sampling},
                                 {"liquid_through_edits", liquid_through_edits},
                                 {"velocity_transfer", velocity_transfer},
+                                {"t1_pairing", t1_pairing},
                                 {"ten_bubbles_plateau", ten_bubbles_plateau}});
 }

@@ -333,7 +333,7 @@ namespace lamella
     PartClock  clock(seconds);
     const auto lap = [&](const std::string &part) { clock.lap(part); };
     if (spaces->dimension.size() != state.mesh.n_vertices())
-      throw NumericalBreakdown("normal motion: the mesh changed its vertices (remeshing is not supported yet)");
+      throw NumericalBreakdown("normal motion: the mesh changed its vertices without the time loop rebuilding this stage");
     spaces->update(state);
     std::vector<double>  inverse_mass;
     std::vector<Tangent> force;
