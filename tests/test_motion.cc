@@ -816,6 +816,40 @@ namespace
     check("double bubble merge: liquid through every remesh", worst_mass < 1e-13, worst_mass, "< 1e-13");
   }
 
+  /// Remeshing does not change where a film settles: the catenoid's neck
+  /// and the cube frame's film area with the 'remesh' stage (every 5 steps)
+  /// against without, after the same time.
+  void remeshed_equilibria()
+  {
+    const auto area = [](const FilmState &state) {
+      double sum = 0;
+      for (const double a : state.fem->cell_areas())
+        sum += a;
+      return sum;
+    };
+    for (const std::string name : {"catenoid", "cube_frame"})
+      {
+        std::array<double, 2> measure{};
+        std::array<unsigned int, 2> edits{};
+        for (const bool remeshed : {false, true})
+          {
+            std::vector<std::string> o = {"Images/Interval=0"};
+            if (remeshed)
+              o.insert(o.end(), {"Simulation/Stages=remesh, normal motion", "Remeshing/Interval=5"});
+            Simulation sim(source_dir + "/prm/" + name + ".prm", quiet(o));
+            sim.observe_steps([&](const FilmState &state) { edits[remeshed] += state.report.remesh_edits; });
+            sim.run();
+            measure[remeshed] = name == "catenoid" ? neck_radius(sim.state().mesh) : area(sim.state());
+          }
+        const double difference = std::abs(measure[1] / measure[0] - 1);
+        std::cout << "  " << name << ": " << (name == "catenoid" ? "neck " : "area ") << measure[0] << " without, "
+                  << measure[1] << " with remeshing (" << edits[1] << " edits)\n";
+        check(name + ": remeshed (" + std::to_string(edits[1]) + " edits) against not, " +
+                (name == "catenoid" ? "neck radius" : "film area"),
+              difference <= 1e-3 && edits[1] > 0, difference, "<= 1e-3 relative");
+      }
+  }
+
   /// A vertex on a Plateau border moves in the plane normal to the border
   /// (its normal space has dimension 2: the films' tension may pull it
   /// along the border, but the border is no film and moving it along
@@ -1299,5 +1333,6 @@ int main(int argc, char **argv)
                                 {"volume_correction_weights", volume_correction_weights}, {"weight", weight},
                                 {"relaxation_slide", relaxation_slide}, {"collapse_diagnosis", collapse_diagnosis},
                                 {"mass_round_off", mass_round_off}, {"auto_solver", auto_solver},
-                                {"double_bubble_merge", double_bubble_merge}});
+                                {"double_bubble_merge", double_bubble_merge},
+                                {"remeshed_equilibria", remeshed_equilibria}});
 }
