@@ -18,6 +18,7 @@
 
 #include <lamella/remesh/remesher.h>
 
+#include "film_fixtures.h"
 #include "test_support.h"
 
 #include <algorithm>
@@ -969,20 +970,6 @@ namespace
           (hi - lo) / hi < 1e-6, (hi - lo) / hi, "< 1e-6");
     check("the thin half gives way 4 x as far as the thick one (mean, per unit of grad_i V / A_i)",
           std::abs(ratio - 4) < 1e-6, ratio, "4");
-  }
-
-  /// A film of @p mesh at rest: thickness @p h(x) [m], no velocity.
-  FilmState film_at_rest(const SurfaceMesh &mesh, const std::function<double(const dealii::Point<3> &)> &h)
-  {
-    FilmState state;
-    state.mesh = mesh;
-    state.fem  = std::make_unique<SurfaceFEM>(state.mesh);
-    state.thickness.reinit(mesh.n_vertices());
-    state.thickness_rate.reinit(mesh.n_vertices());
-    for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
-      state.thickness[i] = h(mesh.vertices[i]);
-    state.velocity.assign(mesh.n_triangles(), Tangent());
-    return state;
   }
 
   /// @p steps slides of the mesh by tangential relaxation alone (no motion

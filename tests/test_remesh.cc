@@ -14,6 +14,7 @@
 #include <lamella/remesh/local_mesh.h>
 #include <lamella/remesh/remesher.h>
 
+#include "film_fixtures.h"
 #include "test_support.h"
 
 #include <chrono>
@@ -27,17 +28,19 @@ namespace
 {
   const std::string source_dir = LAMELLA_SOURCE_DIR;
 
-  FilmState film_on(const SurfaceMesh &mesh, const std::function<double(const dealii::Point<3> &)> &h)
+  /// What validate_and_orient() says of @p mesh ("" if it takes it).
+  std::string invalidity(const SurfaceMesh &mesh)
   {
-    FilmState state;
-    state.mesh = mesh;
-    state.fem  = std::make_unique<SurfaceFEM>(state.mesh);
-    state.thickness.reinit(mesh.n_vertices());
-    state.thickness_rate.reinit(mesh.n_vertices());
-    for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
-      state.thickness[i] = h(mesh.vertices[i]);
-    state.velocity.assign(mesh.n_triangles(), Tangent());
-    return state;
+    try
+      {
+        SurfaceMesh copy = mesh;
+        validate_and_orient(copy, "remeshed");
+        return "";
+      }
+    catch (const std::exception &e)
+      {
+        return e.what();
+      }
   }
 
   SurfaceMesh jiggled_square(unsigned int n, unsigned int seed)
@@ -86,7 +89,7 @@ namespace
   void transfer_sampling()
   {
     const auto linear = [](const dealii::Point<3> &p) { return 500e-9 * (1 + 2 * p[0] - 3 * p[1]); };
-    FilmState  state  = film_on(jiggled_square(12, 3), linear);
+    FilmState  state  = film_at_rest(jiggled_square(12, 3), linear);
     const Tangent u0{{0.01, -0.02, 0}};
     state.velocity.assign(state.mesh.n_triangles(), u0);
     std::mt19937 random(17);
@@ -102,18 +105,8 @@ namespace
     check("random edits that took (of 6000 attempts)", done > 1500, done, "> 1500");
     check("linear h on a flat film: sampled exactly at the new vertices", error < 1e-13, error, "< 1e-13 relative");
     check("uniform velocity stays uniform", speed < 1e-14, speed, "< 1e-14 relative");
-    bool valid = true;
-    try
-      {
-        SurfaceMesh copy = state.mesh;
-        validate_and_orient(copy, "edited square");
-      }
-    catch (const std::exception &e)
-      {
-        valid = false;
-        std::cout << e.what() << "\n";
-      }
-    check("the edited mesh is valid (validate_and_orient)", valid, valid, "1");
+    const std::string problem = invalidity(state.mesh);
+    check("the edited mesh is valid (validate_and_orient)", problem.empty(), problem.empty() ? "valid" : problem);
   }
 
   /// Over 10^4 edits (remeshes at random targets between 0.5 and 1.6 mean
@@ -133,7 +126,7 @@ namespace
          std::vector<std::tuple<std::string, const SurfaceMesh *, bool>>{
            {"sphere, bump", &sphere, true}, {"sphere, uniform", &sphere, false}, {"three films, bump", &fan, true}})
       {
-        FilmState state = film_on(*mesh, [&](const dealii::Point<3> &p) { return field ? bump(p) : h0; });
+        FilmState state = film_at_rest(*mesh, [&](const dealii::Point<3> &p) { return field ? bump(p) : h0; });
         const double h_min = *std::min_element(state.thickness.begin(), state.thickness.end());
         const double h_max = *std::max_element(state.thickness.begin(), state.thickness.end());
         unsigned int n = 0;
@@ -197,7 +190,7 @@ namespace
   void velocity_transfer()
   {
     const Tangent omega{{0, 0, 2}};
-    FilmState     state = film_on(icosphere({0, 0, 0}, 0.02, 12), [](const dealii::Point<3> &) { return 500e-9; });
+    FilmState     state = film_at_rest(icosphere({0, 0, 0}, 0.02, 12), [](const dealii::Point<3> &) { return 500e-9; });
     const auto    rotation = [&](unsigned int t) {
       const auto  &v = state.mesh.triangles[t];
       const Tangent c = (state.mesh.vertices[v[0]] + state.mesh.vertices[v[1]] + state.mesh.vertices[v[2]]) / 3.;
@@ -247,7 +240,7 @@ namespace
       }
     // (Not validate_and_orient: it wants closed regions, and these films
     // end on wires. The generator orients every film consistently.)
-    FilmState      state = film_on(mesh, [](const dealii::Point<3> &) { return 500e-9; });
+    FilmState      state = film_at_rest(mesh, [](const dealii::Point<3> &) { return 500e-9; });
     RemeshSettings s;
     s.target_length  = mean_edge_length(state.mesh);
     s.passes         = 0;
@@ -292,7 +285,7 @@ namespace
     SurfaceMesh mesh = read_obj(folder + "/10bubbles.obj");
     mesh.regions     = read_face_labels(folder + "/10bubbles_flabel.txt", mesh.n_triangles());
     validate_and_orient(mesh, "10bubbles.obj");
-    FilmState state = film_on(mesh, [](const dealii::Point<3> &) { return 500e-9; });
+    FilmState state = film_at_rest(mesh, [](const dealii::Point<3> &) { return 500e-9; });
     const PlateauCounts before = count_plateau(state.mesh);
     const double        q0     = worst_quality(state.mesh);
     const auto          V0     = region_volumes(state.mesh);
@@ -346,18 +339,8 @@ namespace
       change = std::max(change, std::abs(V[b] / V0[b] - 1));
     check("10bubbles: air volumes before the motion restores them (the remesh's change)", change < 5e-2, change,
           "< 5e-2 (restored by the air-volume correction in the same step)");
-    bool valid = true;
-    try
-      {
-        SurfaceMesh copy = state.mesh;
-        validate_and_orient(copy, "remeshed 10bubbles");
-      }
-    catch (const std::exception &e)
-      {
-        valid = false;
-        std::cout << e.what() << "\n";
-      }
-    check("10bubbles: the remeshed foam is a valid labelled mesh", valid, valid, "1");
+    const std::string problem = invalidity(state.mesh);
+    check("10bubbles: the remeshed foam is a valid labelled mesh", problem.empty(), problem.empty() ? "valid" : problem);
   }
 } // namespace
 

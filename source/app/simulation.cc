@@ -334,9 +334,7 @@ namespace lamella
     // As a resumed run starts: every other stage made anew from the scene
     // and initialised on the new mesh, its carried state and the fields put
     // back (a stage's own start-up does not touch a running film).
-    const Vector               thickness = film.thickness, rate = film.thickness_rate, pressure = film.pressure;
-    const std::vector<Tangent> velocity = film.velocity, normal_velocity = film.normal_velocity;
-    const std::vector<double>  air      = film.air_volume_target;
+    const FilmSnapshot fields(film, false);
     for (unsigned int k = 0; k < stages.size(); ++k)
       {
         if (k == changed_by)
@@ -347,13 +345,7 @@ namespace lamella
         stages[k]->initialize(film, dt);
         stages[k]->restore_carried_state(carried);
       }
-    film.thickness      = thickness;
-    film.thickness_rate = rate;
-    film.pressure       = pressure;
-    film.velocity       = velocity;
-    if (!normal_velocity.empty())
-      film.normal_velocity = normal_velocity;
-    film.air_volume_target = air;
+    fields.restore(film);
   }
 
   void Simulation::restore(Checkpoint &c)
@@ -488,32 +480,22 @@ namespace lamella
       /// @p keep_mesh: a stage may change the mesh (remeshing), so the
       /// whole mesh is kept to go back to.
       StepStart(const FilmState &film, bool keep_mesh)
-        : thickness(film.thickness), thickness_rate(film.thickness_rate), pressure(film.pressure),
-          velocity(film.velocity), normal_velocity(film.normal_velocity),
-          air_volume_target(film.air_volume_target), geometry_version(film.geometry_version),
+        : fields(film, keep_mesh), geometry_version(film.geometry_version),
           topology_version(film.topology_version), report(film.report)
       {
         if (!film.normal_velocity.empty())
           vertices = film.mesh.vertices;
-        if (keep_mesh)
-          mesh = film.mesh;
       }
 
       void restore(FilmState &film) const
       {
-        if (film.topology_version != topology_version && mesh.n_vertices() > 0)
-          {
-            film.mesh = mesh;
-            film.fem  = std::make_unique<SurfaceFEM>(film.mesh);
-            film.topology_version = topology_version;
-          }
-        film.thickness         = thickness;
-        film.thickness_rate    = thickness_rate;
-        film.pressure          = pressure;
-        film.velocity          = velocity;
-        film.normal_velocity   = normal_velocity;
-        film.air_volume_target = air_volume_target;
-        film.report            = report;
+        // The mesh only if a stage changed it (remeshing): else the fields
+        // go back onto the mesh as it is, and its vertices below.
+        const bool remeshed = film.topology_version != topology_version;
+        fields.restore(film, remeshed);
+        if (remeshed)
+          film.topology_version = topology_version;
+        film.report = report;
         if (film.geometry_version != geometry_version && vertices.size() == film.mesh.n_vertices())
           {
             film.mesh.vertices = vertices;
@@ -522,12 +504,9 @@ namespace lamella
         film.geometry_version = geometry_version;
       }
 
-      Vector                        thickness, thickness_rate, pressure;
-      std::vector<Tangent>          velocity, normal_velocity;
-      std::vector<double>           air_volume_target;
+      FilmSnapshot                  fields;
       std::vector<dealii::Point<3>> vertices;
       unsigned int                  geometry_version, topology_version;
-      SurfaceMesh                   mesh; ///< only with keep_mesh
       StepReport                    report;
     };
   } // namespace

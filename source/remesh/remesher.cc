@@ -300,9 +300,7 @@ namespace lamella
     // (it did not before) is the remesh made again from the same state with
     // every edit checked (measured on giantBubble: 1.05 s an event with the
     // checks on every edit, doc/remeshing.md).
-    const SurfaceMesh          mesh     = state.mesh;
-    const Vector               h        = state.thickness, rate = state.thickness_rate, pressure = state.pressure;
-    const std::vector<Tangent> velocity = state.velocity, normal_velocity = state.normal_velocity;
+    const FilmSnapshot before(state, true);
     const auto                 clock    = Clock::now();
     RemeshReport               report   = remesh_once(state, settings, false, old_component, old_liquid);
     if (!settings.check_intersections)
@@ -310,16 +308,10 @@ namespace lamella
     auto check_start     = Clock::now();
     report.intersections = intersecting_triangles(state.mesh);
     report.seconds_check = since(check_start);
-    if (report.intersections.empty() || !intersecting_triangles(mesh, 1).empty())
+    if (report.intersections.empty() || !intersecting_triangles(before.mesh, 1).empty())
       return report;
-    state.mesh            = mesh;
-    state.fem             = std::make_unique<SurfaceFEM>(state.mesh);
-    state.thickness       = h;
-    state.thickness_rate  = rate;
-    state.pressure        = pressure;
-    state.velocity        = velocity;
-    state.normal_velocity = normal_velocity;
-    const double first    = since(clock);
+    before.restore(state);
+    const double first = since(clock);
     report                = remesh_once(state, settings, true, old_component, old_liquid);
     report.careful        = true;
     report.seconds_edit += first;

@@ -73,4 +73,39 @@ namespace lamella
     unsigned int step = 0;
     StepReport   report; ///< of the last step; reset by the time loop
   };
+
+  /// A copy of a FilmState's fields (and, if asked, its mesh) to go back
+  /// to: a step undone, a remesh made again, stages rebuilt around them.
+  struct FilmSnapshot
+  {
+    FilmSnapshot(const FilmState &state, bool with_mesh)
+      : thickness(state.thickness), thickness_rate(state.thickness_rate), pressure(state.pressure)
+      , velocity(state.velocity), normal_velocity(state.normal_velocity), air_volume_target(state.air_volume_target)
+    {
+      if (with_mesh)
+        mesh = state.mesh;
+    }
+
+    /// The fields back; with @p mesh_too and a kept mesh also the mesh, its
+    /// FEM built anew.
+    void restore(FilmState &state, bool mesh_too = true) const
+    {
+      if (mesh_too && mesh.n_vertices() > 0)
+        {
+          state.mesh = mesh;
+          state.fem  = std::make_unique<SurfaceFEM>(state.mesh);
+        }
+      state.thickness         = thickness;
+      state.thickness_rate    = thickness_rate;
+      state.pressure          = pressure;
+      state.velocity          = velocity;
+      state.normal_velocity   = normal_velocity;
+      state.air_volume_target = air_volume_target;
+    }
+
+    Vector               thickness, thickness_rate, pressure;
+    std::vector<Tangent> velocity, normal_velocity;
+    std::vector<double>  air_volume_target;
+    SurfaceMesh          mesh; ///< empty unless with_mesh
+  };
 } // namespace lamella
