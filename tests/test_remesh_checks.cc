@@ -70,6 +70,8 @@ namespace
     const std::string file = (env ? std::string(env) : std::string(LAMELLA_SOURCE_DIR) + "/../shared/meshes") + "/" + name;
     if (std::filesystem::exists(file))
       return file;
+    if (!env && std::filesystem::exists("/work/shared/meshes/" + name))
+      return "/work/shared/meshes/" + name; // this machine type's copy
     std::cout << "SKIP " << name << ": " << file << " not found (set LAMELLA_SHARED_MESHES)\n";
     return "";
   }
