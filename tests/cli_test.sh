@@ -96,6 +96,16 @@ scene "$work/negative.prm" "subsection Initial conditions
 end"
 expect_error "negative initial thickness" 1 "must be positive" "$work/negative.prm"
 
+# Remeshing: the stage order and the T1 hysteresis are refused in one line.
+merge="$src/prm/double_bubble_merge.prm"
+expect_error "remesh after normal motion" 1 "'remesh' must be listed before 'normal motion'" "$merge" \
+  -s "Simulation/Stages=normal motion, remesh" -s "Output/Directory=$work/never"
+expect_error "T1 length without hysteresis" 1 "Remeshing/T1 length" "$merge" -s "Remeshing/T1 length=0.6" \
+  -s "Output/Directory=$work/never"
+expect_error "adaptive lengths out of order" 1 "Remeshing/Maximum length" "$merge" -s "Remeshing/Adaptive=true" \
+  -s "Remeshing/Minimum length=3" -s "Output/Directory=$work/never"
+[ ! -e "$work/never" ] && pass "refused remeshing scenes wrote nothing" || fail "a refused scene made its output folder"
+
 # Non-finite fields: every expression entry is evaluated where the model
 # samples it at t = 0; +-inf and NaN are refused with file:line.
 nonfinite() { # nonfinite NAME NEEDLE TEXT [ARGS...]
