@@ -77,7 +77,7 @@ lamella_test_program(test_foam junction_constant junction_split junction_blob fo
   fill_from_junction continuity foam_waves foam_solvers)
 lamella_test_program(test_output thickness_rate hdf5_velocity)
 lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble border_normal_space
-  volume_correction_weights weight relaxation_slide collapse_diagnosis mass_round_off auto_solver double_bubble_merge remeshed_equilibria)
+  volume_correction_weights weight relaxation_slide collapse_diagnosis mass_round_off auto_solver double_bubble_merge remeshed_equilibria four_bubbles_border_collapse)
 lamella_test_program(test_remesh transfer_sampling liquid_through_edits velocity_transfer t1_pairing ten_bubbles_plateau)
 # The authors' mesh lives beside the checkout (../shared/meshes); where it is
 # missing the case says so and CTest counts it as skipped, not passed.

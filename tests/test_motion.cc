@@ -13,6 +13,7 @@
 #include <lamella/mesh/region_labels.h>
 #include <lamella/fem/linear_solver.h>
 #include <lamella/mesh/generators.h>
+#include <lamella/mesh/junction_graph.h>
 #include <lamella/physics/normal_motion.h>
 #include <lamella/physics/surface_motion.h>
 
@@ -851,6 +852,39 @@ namespace
       }
   }
 
+  /// Four bubbles in a planar arrangement squeezed (prm/four_bubbles_t1.prm,
+  /// coarser and faster): the middle film's borders with the outside air
+  /// shorten until they collapse (T1, the border-removing direction), which
+  /// leaves points where six borders meet, counted; through it the bubbles
+  /// keep their air and the cluster its liquid. (The vertex pop that would
+  /// resolve those points is not written: doc/remeshing.md.)
+  void four_bubbles_border_collapse()
+  {
+    Simulation sim(source_dir + "/prm/four_bubbles_t1.prm",
+                   quiet({"Images/Interval=0", "Mesh/Bubble cluster/Mesh size=0.005", "Simulation/End time=0.62",
+                          "Normal motion/Volume change time=0.6"}));
+    const PlateauCounts before = count_plateau(sim.state().mesh);
+    unsigned int        t1 = 0, first = 0;
+    sim.observe_steps([&](const FilmState &state) {
+      t1 += state.report.t1_events;
+      if (state.report.t1_events && !first)
+        first = state.step;
+    });
+    const RunSummary    s     = sim.run();
+    const PlateauCounts after = count_plateau(sim.state().mesh);
+    std::cout << "  junctions with four borders " << before.junctions_four << " -> " << after.junctions_four
+              << ", others " << before.junctions_other << " -> " << after.junctions_other << "; first T1 at step "
+              << first << "\n";
+    check("four bubbles: Plateau's laws at the start (4 junctions of four borders)",
+          before.junctions_four == 4 && before.junctions_other == 0 && before.borders_other == 0, before.junctions_four, "4");
+    check("four bubbles: the middle film's outer borders collapse (T1 events)", t1 > 0 && first > 100, first,
+          "a T1 after step 100");
+    check("four bubbles: two points where six borders meet, counted", after.junctions_other == 2,
+          after.junctions_other, "2");
+    check("four bubbles: air volumes through the T1", s.final.volume_drift < 1e-10, s.final.volume_drift, "< 1e-10");
+    check("four bubbles: liquid through the T1", s.final.mass_drift < 1e-13, s.final.mass_drift, "< 1e-13");
+  }
+
   /// A vertex on a Plateau border moves in the plane normal to the border
   /// (its normal space has dimension 2: the films' tension may pull it
   /// along the border, but the border is no film and moving it along
@@ -1321,5 +1355,6 @@ int main(int argc, char **argv)
                                 {"relaxation_slide", relaxation_slide}, {"collapse_diagnosis", collapse_diagnosis},
                                 {"mass_round_off", mass_round_off}, {"auto_solver", auto_solver},
                                 {"double_bubble_merge", double_bubble_merge},
-                                {"remeshed_equilibria", remeshed_equilibria}});
+                                {"remeshed_equilibria", remeshed_equilibria},
+                                {"four_bubbles_border_collapse", four_bubbles_border_collapse}});
 }

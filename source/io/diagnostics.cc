@@ -69,8 +69,8 @@ namespace lamella
     row.solver_iterations = state.report.solver_iterations;
     row.solver_residual   = state.report.solver_residual;
     row.mass_fixup        = state.report.mass_fixup;
-    row.remesh_edits      = state.report.remesh_edits;
-    row.t1_events         = state.report.t1_events;
+    row.remesh_edits      = state.report.remesh_edits_total;
+    row.t1_events         = state.report.t1_events_total;
     if (state.mesh.labelled())
       {
         const auto plateau     = count_plateau(state.mesh);
@@ -103,7 +103,7 @@ namespace lamella
     const char *csv_header = "step,time,mass_kg,relative_mass_drift,min_thickness_nm,"
                              "max_thickness_nm,wave_energy,max_speed,l2_error_nm,"
                              "solver_iterations,solver_residual,mass_fixup,air_volume_drift,"
-                             "max_normal_speed,remesh_edits,t1_events,borders_not_three,junctions_not_four\n";
+                             "max_normal_speed,remesh_edits_total,t1_events_total,borders_not_three,junctions_not_four\n";
   }
 
   void Diagnostics::open_csv(const std::string &file_name)

@@ -2,7 +2,6 @@
 #include <lamella/remesh/intersections.h>
 #include <lamella/remesh/remeshing.h>
 
-#include <chrono>
 
 #include <cmath>
 #include <sstream>
@@ -104,10 +103,12 @@ namespace lamella
 
   void Remeshing::restore_carried_state(const std::vector<double> &state)
   {
-    if (state.size() == 2)
+    if (state.size() == 4)
       {
         reference_length = state[0];
         events           = static_cast<unsigned int>(state[1]);
+        total_edits      = static_cast<unsigned int>(state[2]);
+        total_t1         = static_cast<unsigned int>(state[3]);
         set_lengths();
       }
   }
@@ -132,10 +133,12 @@ namespace lamella
       reference_length = mean_edge_length(state.mesh);
     set_lengths();
     if (improve_input && state.step == 0 && events == 0)
-      run(state, input_passes, true);
+      run(state, input_passes);
+    state.report.remesh_edits_total = total_edits;
+    state.report.t1_events_total    = total_t1;
   }
 
-  void Remeshing::run(FilmState &state, unsigned int passes, bool)
+  void Remeshing::run(FilmState &state, unsigned int passes)
   {
     RemeshSettings s = settings;
     s.passes         = passes;
@@ -145,13 +148,18 @@ namespace lamella
     seconds["transfer"] += last.seconds_transfer;
     seconds["intersection check"] += last.seconds_check;
     // A film that passed through another (in the motion since the last
-    // remesh) stops the run here, before anything is written from it.
+    // remesh, or in the input) stops the run here, before anything is
+    // written from it.
     if (!last.intersections.empty())
-      throw NumericalBreakdown("the surface intersects itself after remeshing: " +
-                               describe_intersections(state.mesh, last.intersections) +
-                               " (a film passed through another: try a smaller time step)");
+      throw NumericalBreakdown(
+        (state.step == 0 ? "the input surface intersects itself: " : "the surface intersects itself after remeshing: ") +
+        describe_intersections(state.mesh, last.intersections) +
+        (state.step == 0 ? " (films that cross, or touch along more than a shared edge)" :
+                           " (a film passed through another in the motion: try a smaller time step)"));
     state.report.remesh_edits += last.splits + last.collapses + last.flips;
     state.report.t1_events += last.pops + last.zips;
+    total_edits += last.splits + last.collapses + last.flips;
+    total_t1 += last.pops + last.zips;
     ++events;
   }
 
@@ -160,7 +168,9 @@ namespace lamella
     // The step about to be made is state.step + 1.
     const bool due = (interval > 0 && state.step % interval == 0) || worst_quality(state.mesh) < minimum_quality;
     if (due)
-      run(state, settings.passes, false);
+      run(state, settings.passes);
+    state.report.remesh_edits_total = total_edits;
+    state.report.t1_events_total    = total_t1;
   }
 
   LAMELLA_REGISTER(Stage, Remeshing, "remesh",

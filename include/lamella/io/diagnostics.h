@@ -33,7 +33,7 @@ namespace lamella
     /// (Lagrangian) vertex speed [m/s].
     double       volume_drift      = 0;
     double       max_normal_speed  = 0;
-    /// Remeshing: edits and T1 pops in the step (StepReport), and Plateau's
+    /// Remeshing: edits and T1 events since the run started (StepReport), and Plateau's
     /// laws counted on a foam: border edges without three films, junction
     /// points without four borders (0 where the laws hold).
     unsigned int remesh_edits = 0, t1_events = 0;

@@ -29,9 +29,13 @@ namespace lamella
     unsigned int solver_iterations = 0;
     double       solver_residual   = 0;
     double       mass_fixup        = 0;
-    /// Remeshing's edits (splits, collapses, flips) and T1 pops this step.
+    /// Remeshing's edits (splits, collapses, flips) and T1 events (pops,
+    /// zips) in this step, and since the run started (for diagnostics.csv,
+    /// whose rows may be steps apart).
     unsigned int remesh_edits      = 0;
     unsigned int t1_events         = 0;
+    unsigned int remesh_edits_total = 0;
+    unsigned int t1_events_total    = 0;
 
     void add_solve(unsigned int iterations, double relative_residual)
     {

@@ -20,9 +20,13 @@ namespace lamella
     void        initialize(FilmState &state, double dt) override;
     void        advance(FilmState &state, double dt) override;
     std::map<std::string, double> part_timings() const override { return seconds; }
-    /// The reference length (the input's mean edge) and the event count:
-    /// a resumed run must not take them from its remeshed mesh.
-    std::vector<double> carried_state() const override { return {reference_length, double(events)}; }
+    /// The reference length (the input's mean edge) and the counts of
+    /// events, edits and T1s: a resumed run must not take them from its
+    /// remeshed mesh.
+    std::vector<double> carried_state() const override
+    {
+      return {reference_length, double(events), double(total_edits), double(total_t1)};
+    }
     void restore_carried_state(const std::vector<double> &state) override;
 
     /// What the last remesh did (tests, benchmarks).
@@ -30,7 +34,7 @@ namespace lamella
     unsigned int        n_events() const { return events; }
 
   private:
-    void run(FilmState &state, unsigned int passes, bool first);
+    void run(FilmState &state, unsigned int passes);
     /// The lengths in metres from the reference length and the unit.
     void set_lengths();
 
@@ -38,7 +42,7 @@ namespace lamella
     double         target = 1, reference_length = 0, pop_separation = 0.25, t1_length = 0.2;
     double         min_length = 0, max_length = 0;
     std::string    unit = "mean edge";
-    unsigned int   interval = 1, input_passes = 4, events = 0;
+    unsigned int   interval = 1, input_passes = 4, events = 0, total_edits = 0, total_t1 = 0;
     double         minimum_quality = 0.3;
     bool           improve_input = true, t1 = true, check_intersections = true;
     RemeshReport   last;
