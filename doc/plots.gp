@@ -234,3 +234,17 @@ plot "doc/data/long_run.csv" every ::2 using 1:11 with linespoints pt 7 ps 0.5 l
 set autoscale xy
 unset multiplot
 set terminal pngcairo size 900,600 font "DejaVu Sans,11"
+
+set output "doc/remesh_quality.png"
+set title "10bubbles.obj: triangle shape quality before and after the input remesh (with T1 pops)"
+unset logscale
+set xlabel "shape quality 4 sqrt(3) A / sum of squared edges (bins of 0.05)"
+set ylabel "triangles"
+set key top left
+set style fill solid 0.5
+set boxwidth 0.02
+set xrange [0:1]
+set yrange [0:*]
+plot "doc/data/remesh_quality_histogram.csv" every ::1 using ($1+0.015):2 with boxes title "input (authors' mesh)", \
+     "doc/data/remesh_quality_histogram.csv" every ::1 using ($1+0.035):3 with boxes title "remeshed"
+set autoscale xy

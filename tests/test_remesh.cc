@@ -18,6 +18,7 @@
 #include "test_support.h"
 
 #include <chrono>
+#include <fstream>
 #include <random>
 #include <set>
 
@@ -320,6 +321,18 @@ namespace
         n += triangle_quality(m, t) < 0.05;
       return n;
     };
+    {
+      // The quality histogram before and after (doc/remeshing.md).
+      std::array<unsigned int, 20> in{}, out{};
+      for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+        ++in[std::min(19, int(20 * triangle_quality(mesh, t)))];
+      for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
+        ++out[std::min(19, int(20 * triangle_quality(state.mesh, t)))];
+      std::ofstream csv(results_file("remesh_quality_histogram.csv"));
+      csv << "quality_from,input_triangles,remeshed_triangles\n";
+      for (unsigned int b = 0; b < 20; ++b)
+        csv << 0.05 * b << "," << in[b] << "," << out[b] << "\n";
+    }
     std::cout << "10bubbles: worst quality " << q0 << " -> " << r.worst_quality_after << ", triangles below 0.05: "
               << below(mesh) << " -> " << below(state.mesh) << "\n";
     check("10bubbles: triangles below quality 0.05 (from " + std::to_string(below(mesh)) + ")",
