@@ -842,6 +842,29 @@ namespace
             sim.observe_steps([&](const FilmState &state) { edits[remeshed] += state.report.remesh_edits; });
             sim.run();
             measure[remeshed] = name == "catenoid" ? neck_radius(sim.state().mesh) : area(sim.state());
+            if (name == "catenoid" && remeshed)
+              {
+                // Its rings are curved wires: split where the target asks for
+                // edges shorter than theirs, their new vertices go on the
+                // circles (a chord's middle would be inside).
+                Simulation fine(source_dir + "/prm/catenoid.prm",
+                                quiet({"Images/Interval=0", "Simulation/Stages=remesh, normal motion",
+                                       "Remeshing/Target edge length=0.4", "Simulation/End time=0.01"}));
+                fine.run();
+                const SurfaceMesh  &mesh = fine.state().mesh;
+                const EdgeIncidence edges(mesh);
+                double              off = 0;
+                for (unsigned int e = 0; e < edges.n_edges(); ++e)
+                  if (edges.valence(e) == 1)
+                    for (const unsigned int v : edges.vertices[e])
+                      off = std::max(off, std::abs(std::hypot(mesh.vertices[v][0], mesh.vertices[v][1]) / 0.05 - 1));
+                unsigned int ring = 0;
+                for (unsigned int e = 0; e < edges.n_edges(); ++e)
+                  ring += edges.valence(e) == 1;
+                check("catenoid remeshed at 0.4 mean edges: " + std::to_string(ring) +
+                        " ring edges, every ring vertex on its circle",
+                      off < 1e-12 && ring > sim.state().mesh.n_vertices() / 1000, off, "< 1e-12 relative");
+              }
           }
         const double difference = std::abs(measure[1] / measure[0] - 1);
         std::cout << "  " << name << ": " << (name == "catenoid" ? "neck " : "area ") << measure[0] << " without, "

@@ -6,6 +6,7 @@
 
 #include <lamella/mesh/generators.h>
 #include <lamella/mesh/junction_graph.h>
+#include <lamella/mesh/surface_mesh.h>
 #include <lamella/mesh/readers.h>
 #include <lamella/mesh/region_labels.h>
 #include <lamella/physics/film_forces.h>
@@ -171,6 +172,37 @@ namespace
             move_surface(state, at, &slide);
           }
         check(name + ": edits made", edits >= 10000, edits, ">= 10^4 (in " + std::to_string(remeshes) + " remeshes)");
+        if (mesh == &fan)
+          {
+            // Straight wires are split, on their input polyline.
+            const EdgeIncidence before(*mesh), after(state.mesh);
+            double              off = 0;
+            unsigned int        on_wires = 0, wires_before = 0;
+            for (unsigned int e = 0; e < before.n_edges(); ++e)
+              wires_before += before.valence(e) == 1;
+            for (unsigned int e = 0; e < after.n_edges(); ++e)
+              if (after.valence(e) == 1)
+                {
+                  ++on_wires;
+                  for (const unsigned int v : after.vertices[e])
+                    {
+                      const dealii::Point<3> &p    = state.mesh.vertices[v];
+                      double                  best = 1;
+                      for (unsigned int f = 0; f < before.n_edges(); ++f)
+                        if (before.valence(f) == 1)
+                          {
+                            const dealii::Point<3> &a = mesh->vertices[before.vertices[f][0]],
+                                                   &b = mesh->vertices[before.vertices[f][1]];
+                            const double s = std::clamp((p - a) * (b - a) / (b - a).norm_square(), 0., 1.);
+                            best           = std::min(best, p.distance(a + s * (b - a)));
+                          }
+                      off = std::max(off, best);
+                    }
+                }
+            check(name + ": wire edges split on the straight wires (" + std::to_string(wires_before) + " -> " +
+                    std::to_string(on_wires) + "), every wire vertex on the input polyline",
+                  on_wires > wires_before && off < 1e-15, off, "< 1e-15 m");
+          }
         check(name + ": liquid per component through every edit", drift < 1e-13, drift, "< 1e-13 relative");
         check(name + ": largest put-back factor - 1 (liquid the edits moved)", correction < 2e-2, correction, "< 2e-2");
         if (field)

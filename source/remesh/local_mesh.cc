@@ -328,13 +328,58 @@ namespace lamella
     triangle_alive[t] = 0;
   }
 
+  dealii::Point<3> LocalMesh::wire_middle(unsigned int a, unsigned int b) const
+  {
+    // The wire's curve through a, b and the next wire vertex beyond either
+    // end (where the wire turns by less than 30 degrees there: a sharper
+    // turn is a corner, where its curve ends), taken as the circle through
+    // the three: the middle of its arc between a and b. A ring stays a
+    // circle to round-off; a straight wire, or an edge between corners,
+    // gets the edge's middle, on the input polyline.
+    const dealii::Point<3> middle(0.5 * (x[a] + x[b]));
+    for (const unsigned int v : {a, b})
+      {
+        std::vector<unsigned int> next;
+        for (const unsigned int w : neighbours(v))
+          if (w != a && w != b && edge_triangles(v, w).size() == 1)
+            next.push_back(w);
+        if (next.size() != 1)
+          continue; // a wire's end, or where wires meet
+        const unsigned int other = v == a ? b : a;
+        const Tangent      in = x[v] - x[next[0]], out = x[other] - x[v];
+        if (in * out < std::cos(M_PI / 6) * in.norm() * out.norm())
+          continue; // a corner of the wire: its curve ends there
+        const Tangent u = x[a] - x[next[0]], w = x[b] - x[next[0]];
+        const Tangent n = dealii::cross_product_3d(u, w);
+        if (n.norm() <= 1e-9 * u.norm() * w.norm())
+          return middle;
+        // Circumcentre of (next, a, b).
+        const Tangent c = (u.norm_square() * dealii::cross_product_3d(w, n) + w.norm_square() * dealii::cross_product_3d(n, u)) /
+                          (2 * n.norm_square());
+        const dealii::Point<3> centre = x[next[0]] + c;
+        Tangent                r      = middle - centre;
+        return centre + (c.norm() / r.norm()) * r;
+      }
+    return middle;
+  }
+
   unsigned int LocalMesh::split(unsigned int a, unsigned int b)
   {
     const auto on_edge = edge_triangles(a, b);
-    if (on_edge.size() < 2)
-      return dealii::numbers::invalid_unsigned_int; // a wire edge stays on its wire
-    const unsigned int m = add_vertex(dealii::Point<3>(0.5 * (x[a] + x[b])), a,
-                                      on_edge.size() == 2 ? film : border);
+    if (on_edge.empty())
+      return dealii::numbers::invalid_unsigned_int;
+    const unsigned int m = add_vertex(on_edge.size() == 1 ? wire_middle(a, b) : dealii::Point<3>(0.5 * (x[a] + x[b])),
+                                      a, on_edge.size() == 1 ? wire : on_edge.size() == 2 ? film : border);
+    if (on_edge.size() == 1)
+      for (unsigned int w = 0; w < wire_edges.size(); ++w)
+        if (std::minmax(wire_edges[w].vertices[0], wire_edges[w].vertices[1]) == std::minmax(a, b))
+          {
+            // Both halves on the same wire (an unlisted edge keeps the default id).
+            const auto id = wire_edges[w].id;
+            wire_edges[w].vertices = {{a, m}};
+            wire_edges.push_back({{{m, b}}, id});
+            break;
+          }
     // The middle of the edge: the old P1 field's value there.
     for (auto &field : vertex_fields)
       field[m] = 0.5 * (field[a] + field[b]);

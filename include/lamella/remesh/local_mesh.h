@@ -64,8 +64,9 @@ namespace lamella
     bool regions_agree(unsigned int a, unsigned int b) const;
 
     /// Splits edge (a, b) at its middle, every triangle on it in two (so a
-    /// Plateau border splits with all its films). Wire edges are never
-    /// split. Returns the new vertex or invalid_unsigned_int.
+    /// Plateau border splits with all its films). A wire edge's new vertex
+    /// goes on the wire's curve (wire_middle). Returns the new vertex or
+    /// invalid_unsigned_int.
     unsigned int split(unsigned int a, unsigned int b);
     /// Removes vertex @p a into @p b if the result is a valid labelled mesh
     /// (see can_collapse) of quality at least @p min_quality where it was
@@ -124,6 +125,10 @@ namespace lamella
     bool   triangle_clear(unsigned int t) const;
 
   private:
+    /// Where a wire edge (a, b) is split: the middle of the arc of the
+    /// circle through a, b and the wire's next vertex (the edge's middle on
+    /// a straight wire).
+    dealii::Point<3> wire_middle(unsigned int a, unsigned int b) const;
     bool can_collapse(unsigned int a, unsigned int b, const dealii::Point<3> &p, double min_quality,
                       double max_length, bool zip) const;
     /// Removes a into b (at their middle if @p middle), if can_collapse().
