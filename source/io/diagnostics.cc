@@ -73,7 +73,11 @@ namespace lamella
     row.t1_events         = state.report.t1_events_total;
     if (state.mesh.labelled())
       {
-        const auto plateau     = count_plateau(state.mesh);
+        if (counted_topology != state.topology_version)
+          {
+            plateau          = count_plateau(state.mesh);
+            counted_topology = state.topology_version;
+          }
         row.borders_not_three  = plateau.borders_other;
         row.junctions_not_four = plateau.junctions_other;
       }

@@ -39,33 +39,29 @@ namespace lamella
       const auto on_edge = mesh.edge_triangles(a, b);
       Tangent    e       = mesh.x[b] - mesh.x[a];
       e /= e.norm();
-      std::vector<std::pair<double, unsigned int>> order;
-      std::map<unsigned int, Tangent>              d;
-      Tangent                                      reference;
+      const auto direction = [&](unsigned int t) {
+        Tangent r = mesh.x[mesh.third(t, a, b)] - mesh.x[a];
+        r -= (r * e) * e;
+        return r / r.norm();
+      };
+      const Tangent reference = direction(on_edge[0]);
+      // (angle in (-pi, pi] from the first, triangle, its normal turns
+      // counter-clockwise: then the gap after it is its front region)
+      std::vector<std::tuple<double, unsigned int, bool>> order;
       for (const unsigned int t : on_edge)
         {
-          Tangent r = mesh.x[mesh.third(t, a, b)] - mesh.x[a];
-          r -= (r * e) * e;
-          r /= r.norm();
-          d[t] = r;
-          if (reference.norm() == 0)
-            reference = r;
-          order.emplace_back(std::atan2(dealii::cross_product_3d(reference, r) * e, reference * r), t);
+          bool         ccw   = false;
+          const double angle = mesh.angle_about(t, a, b, e, reference, ccw);
+          order.emplace_back(angle > M_PI ? angle - 2 * M_PI : angle, t, ccw);
         }
       std::sort(order.begin(), order.end());
       EdgeFan fan;
       for (unsigned int k = 0; k < 4; ++k)
         {
-          fan.triangle[k]  = order[k].second;
-          fan.direction[k] = d[order[k].second];
-        }
-      for (unsigned int k = 0; k < 4; ++k)
-        {
-          // The normal points towards the next film (counter-clockwise) when
-          // it is e x d: then the gap is the triangle's front region.
-          const unsigned int t     = fan.triangle[k];
-          const bool         front = mesh.normal(t) * dealii::cross_product_3d(e, fan.direction[k]) > 0;
-          fan.gap[k]               = mesh.regions[t][front ? 1 : 0];
+          const auto [angle, t, ccw] = order[k];
+          fan.triangle[k]            = t;
+          fan.direction[k]           = direction(t);
+          fan.gap[k]                 = mesh.regions[t][ccw ? 1 : 0];
         }
       return fan;
     }

@@ -2,6 +2,7 @@
 
 #include <deal.II/base/function.h>
 
+#include <lamella/mesh/junction_graph.h>
 #include <lamella/physics/film_state.h>
 
 #include <cstdint>
@@ -83,6 +84,10 @@ namespace lamella
   private:
     std::vector<unsigned int> vertex_component;
     std::vector<double>       initial_mass;
+    /// Plateau's laws counted on the mesh of one topology_version: they
+    /// change only with the connectivity, not as the vertices move.
+    mutable unsigned int  counted_topology = ~0u;
+    mutable PlateauCounts plateau;
     std::ofstream             csv;
     std::string               csv_name;
     std::uint64_t             bytes_written = 0;
