@@ -878,9 +878,11 @@ namespace
   /// Four bubbles in a planar arrangement squeezed (prm/four_bubbles_t1.prm,
   /// coarser and faster): the middle film's borders with the outside air
   /// shorten until they collapse (T1, the border-removing direction), which
-  /// leaves points where six borders meet, counted; through it the bubbles
-  /// keep their air and the cluster its liquid. (The vertex pop that would
-  /// resolve those points is not written: doc/remeshing.md.)
+  /// leaves points where six borders meet; the vertex pop turns one into
+  /// the start of the new film between bubbles 3 and 4 (the T1's other
+  /// half), and none pops straight back (the hysteresis: without it the
+  /// border re-forms and collapses every step). Through it the bubbles
+  /// keep their air and the cluster its liquid.
   void four_bubbles_border_collapse()
   {
     Simulation sim(source_dir + "/prm/four_bubbles_t1.prm",
@@ -902,8 +904,14 @@ namespace
           before.junctions_four == 4 && before.junctions_other == 0 && before.borders_other == 0, before.junctions_four, "4");
     check("four bubbles: the middle film's outer borders collapse (T1 events)", t1 > 0 && first > 100, first,
           "a T1 after step 100");
-    check("four bubbles: two points where six borders meet, counted", after.junctions_other == 2,
-          after.junctions_other, "2");
+    unsigned int new_film = 0;
+    for (const auto &r : sim.state().mesh.regions)
+      new_film += std::min(r[0], r[1]) == 3 && std::max(r[0], r[1]) == 4;
+    std::cout << "  T1 events " << t1 << ", triangles between bubbles 3 and 4: " << new_film << "\n";
+    check("four bubbles: a film between bubbles 3 and 4 appears (the vertex pop)", new_film > 0, new_film, "> 0");
+    check("four bubbles: no T1 flips back and forth", t1 <= 6, t1, "<= 6");
+    check("four bubbles: points where six borders meet, counted", after.junctions_other >= 1 && after.junctions_other <= 2,
+          after.junctions_other, "1 or 2");
     check("four bubbles: air volumes through the T1", s.final.volume_drift < 1e-10, s.final.volume_drift, "< 1e-10");
     check("four bubbles: liquid through the T1", s.final.mass_drift < 1e-13, s.final.mass_drift, "< 1e-13");
   }

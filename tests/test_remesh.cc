@@ -347,6 +347,11 @@ namespace
     // make them pass through each other either way (doc/remeshing.md).
     check("10bubbles after the input remesh: border edges without three films", after.borders_other <= 2,
           after.borders_other, "<= 2 (of 43)");
+    // The chains' ends where five regions meet are pulled apart by the
+    // vertex pop (9 stay without it); those left are points where one
+    // region meets itself in three cones or six cones meet.
+    check("10bubbles after the input remesh: junction points without four borders", after.junctions_other <= 7,
+          after.junctions_other, "<= 7 (of " + std::to_string(before.junctions_other) + ")");
     const auto below = [](const SurfaceMesh &m) {
       unsigned int n = 0;
       for (unsigned int t = 0; t < m.n_triangles(); ++t)
@@ -387,6 +392,7 @@ namespace
     const std::string problem = invalidity(state.mesh);
     check("10bubbles: the remeshed foam is a valid labelled mesh", problem.empty(), problem.empty() ? "valid" : problem);
   }
+
 } // namespace
 
 int main(int argc, char **argv)

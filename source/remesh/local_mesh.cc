@@ -189,6 +189,64 @@ namespace lamella
     return out;
   }
 
+  std::vector<unsigned int> LocalMesh::fan_at(unsigned int v, unsigned int seed) const
+  {
+    std::vector<unsigned int> fan{seed}, todo{seed};
+    while (!todo.empty())
+      {
+        const unsigned int t = todo.back();
+        todo.pop_back();
+        for (const unsigned int w : triangles[t])
+          if (const auto across = edge_triangles(v, w); w != v && across.size() == 2)
+            for (const unsigned int s : across)
+              if (std::find(fan.begin(), fan.end(), s) == fan.end())
+                {
+                  fan.push_back(s);
+                  todo.push_back(s);
+                }
+      }
+    return fan;
+  }
+
+  void LocalMesh::label_new_triangle(unsigned int t, const std::array<int, 2> &film)
+  {
+    for (unsigned int k = 0; k < 3; ++k)
+      {
+        const unsigned int a = triangles[t][k], b = triangles[t][(k + 1) % 3];
+        const auto         on_edge = edge_triangles(a, b);
+        // A border edge: its other triangles are the old films (the
+        // strip's own edges carry no labels yet).
+        if (on_edge.size() < 3)
+          continue;
+        Tangent e = x[b] - x[a];
+        e /= e.norm();
+        Tangent reference = x[third(t, a, b)] - x[a];
+        reference -= (reference * e) * e;
+        reference /= reference.norm();
+        bool         t_ccw = false, n_ccw = false;
+        angle_about(t, a, b, e, reference, t_ccw);
+        unsigned int next = t;
+        double       best = 4 * M_PI;
+        for (const unsigned int s : on_edge)
+          if (s != t)
+            {
+              bool         ccw   = false;
+              const double angle = angle_about(s, a, b, e, reference, ccw);
+              if (angle < best)
+                {
+                  best  = angle;
+                  next  = s;
+                  n_ccw = ccw;
+                }
+            }
+        // The next triangle's clockwise side faces t.
+        const int between = regions[next][n_ccw ? 0 : 1];
+        const int other   = between == film[0] ? film[1] : film[0];
+        regions[t]          = t_ccw ? std::array<int, 2>{{other, between}} : std::array<int, 2>{{between, other}};
+        return;
+      }
+  }
+
   unsigned int LocalMesh::lowest_triangle_on(unsigned int a, unsigned int b) const
   {
     unsigned int lowest = dealii::numbers::invalid_unsigned_int;

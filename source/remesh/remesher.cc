@@ -129,7 +129,16 @@ namespace lamella
     /// T1 where a film is thinner than t1_length (its chords between two
     /// of its border vertices) or a Plateau border shorter (an edge between
     /// two junction points): shortest first, joined.
-    unsigned int zip_thin_films(LocalMesh &mesh, const RemeshSettings &s)
+    /// The regions about vertex v.
+    std::set<int> regions_at(const LocalMesh &mesh, unsigned int v)
+    {
+      std::set<int> out;
+      for (const unsigned int t : mesh.triangles_at(v))
+        out.insert(mesh.regions[t].begin(), mesh.regions[t].end());
+      return out;
+    }
+
+    unsigned int zip_thin_films(LocalMesh &mesh, const RemeshSettings &s, std::vector<VanishedBorder> &vanished)
     {
       std::vector<std::pair<double, std::array<unsigned int, 2>>> chords;
       for (const auto &e : live_edges(mesh))
@@ -141,7 +150,31 @@ namespace lamella
       for (const auto &[length, e] : chords)
         if (mesh.vertex_alive(e[0]) && mesh.vertex_alive(e[1]) && !mesh.edge_triangles(e[0], e[1]).empty() &&
             mesh.kind[e[0]] != LocalMesh::film && mesh.kind[e[1]] != LocalMesh::film)
-          zips += mesh.zip(e[0], e[1], 0, s.split_above * s.target_length);
+          {
+            // A border between two junction points: the regions at its
+            // ends but not on it come together where it was.
+            std::set<int> apart;
+            const bool    border = mesh.kind[e[0]] == LocalMesh::junction && mesh.kind[e[1]] == LocalMesh::junction &&
+                                mesh.edge_triangles(e[0], e[1]).size() >= 3;
+            if (border)
+              {
+                std::set<int> on_edge;
+                for (const unsigned int t : mesh.edge_triangles(e[0], e[1]))
+                  on_edge.insert(mesh.regions[t].begin(), mesh.regions[t].end());
+                for (const unsigned int v : e)
+                  for (const int r : regions_at(mesh, v))
+                    if (!on_edge.count(r))
+                      apart.insert(r);
+              }
+            if (!mesh.zip(e[0], e[1], 0, s.split_above * s.target_length))
+              continue;
+            ++zips;
+            if (apart.size() == 2)
+              {
+                const unsigned int kept = mesh.vertex_alive(e[0]) ? e[0] : e[1];
+                vanished.push_back(VanishedBorder{mesh.x[kept], {{*apart.begin(), *apart.rbegin()}}});
+              }
+          }
       return zips;
     }
 
@@ -185,6 +218,7 @@ namespace lamella
     /// against the triangles near it) and undone where it would make the
     /// surface intersect.
     RemeshReport remesh_once(FilmState &state, const RemeshSettings &settings, bool careful,
+                             std::vector<VanishedBorder> &vanished,
                              const std::vector<unsigned int> &old_component, const std::vector<double> &old_liquid)
     {
       RemeshReport report;
@@ -201,12 +235,36 @@ namespace lamella
           report.splits += split_long_edges(mesh, settings);
           report.collapses += collapse_short_edges(mesh, settings);
           if (settings.t1)
-            report.zips += zip_thin_films(mesh, settings);
+            report.zips += zip_thin_films(mesh, settings, vanished);
           report.flips += flip_edges(mesh, settings);
         }
       // What the zips closed, popped in the same remesh.
       if (settings.t1 && report.zips > 0)
         report.pops += pop_four_film_edges(mesh, settings.pop_separation);
+      if (settings.t1)
+        {
+          report.pops += pop_junction_points(mesh, settings.pop_separation, vanished, settings.target_length);
+          // Each vanished border's point, followed to the junction point
+          // nearest it; gone where none is near.
+          std::vector<VanishedBorder> kept;
+          for (auto b : vanished)
+            {
+              double       nearest = settings.target_length;
+              unsigned int at      = dealii::numbers::invalid_unsigned_int;
+              for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+                if (mesh.vertex_alive(v) && mesh.kind[v] == LocalMesh::junction && mesh.x[v].distance(b.at) < nearest)
+                  {
+                    nearest = mesh.x[v].distance(b.at);
+                    at      = v;
+                  }
+              if (at != dealii::numbers::invalid_unsigned_int)
+                {
+                  b.at = mesh.x[at];
+                  kept.push_back(b);
+                }
+            }
+          vanished = std::move(kept);
+        }
       report.seconds_edit = since(start);
       // Without edits the mesh only slides (below): no rebuild, no change of
       // topology for the other stages.
@@ -290,8 +348,11 @@ namespace lamella
     }
   } // namespace
 
-  RemeshReport remesh(FilmState &state, const RemeshSettings &settings)
+  RemeshReport remesh(FilmState &state, const RemeshSettings &settings, std::vector<VanishedBorder> *vanished)
   {
+    std::vector<VanishedBorder>       none;
+    const std::vector<VanishedBorder> vanished_before = vanished ? *vanished : none;
+    std::vector<VanishedBorder>      &memory          = vanished ? *vanished : none;
     unsigned int n_old = 0;
     const auto   old_component = vertex_components(state.mesh, n_old);
     const auto   old_liquid    = component_masses(state, old_component, n_old);
@@ -302,7 +363,7 @@ namespace lamella
     // checks on every edit, doc/remeshing.md).
     const FilmSnapshot before(state, true);
     const auto                 clock    = Clock::now();
-    RemeshReport               report   = remesh_once(state, settings, false, old_component, old_liquid);
+    RemeshReport               report   = remesh_once(state, settings, false, memory, old_component, old_liquid);
     if (!settings.check_intersections)
       return report;
     auto check_start     = Clock::now();
@@ -312,7 +373,8 @@ namespace lamella
       return report;
     before.restore(state);
     const double first = since(clock);
-    report                = remesh_once(state, settings, true, old_component, old_liquid);
+    memory                = vanished_before;
+    report                = remesh_once(state, settings, true, memory, old_component, old_liquid);
     report.careful        = true;
     report.seconds_edit += first;
     check_start          = Clock::now();

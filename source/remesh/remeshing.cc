@@ -101,10 +101,22 @@ namespace lamella
     check_intersections = prm.get_bool("Check intersections");
   }
 
+  std::vector<double> Remeshing::carried_state() const
+  {
+    std::vector<double> out{reference_length, double(events), double(total_edits), double(total_t1)};
+    for (const auto &b : vanished)
+      out.insert(out.end(), {b.at[0], b.at[1], b.at[2], double(b.regions[0]), double(b.regions[1])});
+    return out;
+  }
+
   void Remeshing::restore_carried_state(const std::vector<double> &state)
   {
-    if (state.size() == 4)
+    if (state.size() >= 4 && (state.size() - 4) % 5 == 0)
       {
+        vanished.clear();
+        for (unsigned int k = 4; k < state.size(); k += 5)
+          vanished.push_back({dealii::Point<3>(state[k], state[k + 1], state[k + 2]),
+                              {{int(state[k + 3]), int(state[k + 4])}}});
         reference_length = state[0];
         events           = static_cast<unsigned int>(state[1]);
         total_edits      = static_cast<unsigned int>(state[2]);
@@ -142,7 +154,7 @@ namespace lamella
   {
     RemeshSettings s = settings;
     s.passes         = passes;
-    last             = remesh(state, s);
+    last             = remesh(state, s, &vanished);
     seconds["edit"] += last.seconds_edit;
     seconds["rebuild"] += last.seconds_rebuild;
     seconds["transfer"] += last.seconds_transfer;

@@ -66,70 +66,6 @@ namespace lamella
       return fan;
     }
 
-    /// The triangles around @p v joined to @p seed through edges at v that
-    /// are not borders (the seed's fan).
-    std::vector<unsigned int> fan_around(const LocalMesh &mesh, unsigned int v, unsigned int seed)
-    {
-      std::vector<unsigned int> fan{seed}, todo{seed};
-      while (!todo.empty())
-        {
-          const unsigned int t = todo.back();
-          todo.pop_back();
-          for (const unsigned int w : mesh.triangles[t])
-            if (const auto across = mesh.edge_triangles(v, w); w != v && across.size() == 2)
-              for (const unsigned int s : across)
-                if (std::find(fan.begin(), fan.end(), s) == fan.end())
-                  {
-                    fan.push_back(s);
-                    todo.push_back(s);
-                  }
-        }
-      return fan;
-    }
-
-    /// Labels a new triangle t with @p regions (in the order that agrees
-    /// with its neighbours): at a border edge of t, the
-    /// region between t and the next triangle counter-clockwise is the one
-    /// that triangle has on that side.
-    void label_from_neighbour(LocalMesh &mesh, unsigned int t, const std::array<int, 2> &regions)
-    {
-      for (unsigned int k = 0; k < 3; ++k)
-        {
-          const unsigned int a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
-          const auto         on_edge = mesh.edge_triangles(a, b);
-          // A border edge: its other triangles are the old films (the
-          // strip's own edges carry no labels yet).
-          if (on_edge.size() < 3)
-            continue;
-          Tangent e = mesh.x[b] - mesh.x[a];
-          e /= e.norm();
-          Tangent reference = mesh.x[mesh.third(t, a, b)] - mesh.x[a];
-          reference -= (reference * e) * e;
-          reference /= reference.norm();
-          bool         t_ccw = false, n_ccw = false;
-          mesh.angle_about(t, a, b, e, reference, t_ccw);
-          unsigned int next = t;
-          double       best = 4 * M_PI;
-          for (const unsigned int s : on_edge)
-            if (s != t)
-              {
-                bool         ccw   = false;
-                const double angle = mesh.angle_about(s, a, b, e, reference, ccw);
-                if (angle < best)
-                  {
-                    best  = angle;
-                    next  = s;
-                    n_ccw = ccw;
-                  }
-              }
-          // The next triangle's clockwise side faces t.
-          const int between = mesh.regions[next][n_ccw ? 0 : 1];
-          const int other   = between == regions[0] ? regions[1] : regions[0];
-          mesh.regions[t]   = t_ccw ? std::array<int, 2>{{other, between}} : std::array<int, 2>{{between, other}};
-          return;
-        }
-    }
-
     /// Pops one chain with pairing @p s (films s, s+1 of the first edge's
     /// fan stay, s+2, s+3 go to the copies; the new film separates gap s+1,
     /// between s+1 and s+2, from gap s+3). False if that pairing's new film
@@ -161,7 +97,7 @@ namespace lamella
           for (const unsigned int t : mesh.edge_triangles(chain[k - 1], v))
             {
               const int g = group.at(t);
-              for (const unsigned int f : fan_around(mesh, v, t))
+              for (const unsigned int f : mesh.fan_at(v, t))
                 {
                   group[f] = g;
                   if (g == 1)
@@ -204,7 +140,7 @@ namespace lamella
           add(chain[k], copy[k + 1], copy[k]);
         }
       for (const unsigned int t : strip)
-        label_from_neighbour(mesh, t, film_regions);
+        mesh.label_new_triangle(t, film_regions);
       // Every edge at the chain and its copies must still agree.
       std::vector<unsigned int> touched = chain;
       touched.insert(touched.end(), copy.begin(), copy.end());

@@ -46,6 +46,11 @@ namespace lamella
     std::vector<unsigned int> edge_triangles(unsigned int a, unsigned int b) const;
     /// The lowest-numbered live triangle on edge (a, b).
     unsigned int              lowest_triangle_on(unsigned int a, unsigned int b) const;
+    /// The triangles at @p v joined to @p seed through edges at v that are
+    /// not borders or wires (the seed's piece of its film about v).
+    std::vector<unsigned int> fan_at(unsigned int v, unsigned int seed) const;
+    /// The live triangles at @p v.
+    const std::vector<unsigned int> &triangles_at(unsigned int v) const { return star[v]; }
     /// The vertices joined to @p a by an edge.
     std::vector<unsigned int> neighbours(unsigned int a) const;
     double                    length(unsigned int a, unsigned int b) const { return x[a].distance(x[b]); }
@@ -105,6 +110,11 @@ namespace lamella
     unsigned int add_triangle(const std::array<unsigned int, 3> &v, const std::array<int, 2> &r, const Tangent &u);
     void         set_triangle(unsigned int t, const std::array<unsigned int, 3> &v);
     void         remove_triangle(unsigned int t);
+    /// Orders the regions @p film of a new triangle t so that they agree
+    /// with its neighbours: at a border edge of t, the region between t and
+    /// the next triangle counter-clockwise is the one that triangle has on
+    /// that side.
+    void         label_new_triangle(unsigned int t, const std::array<int, 2> &film);
     /// Kinds from the edge valences (after a pop changed the structure).
     void         classify();
 

@@ -30,12 +30,24 @@ namespace lamella
     /// T1 both ways: films thinner than t1_length [m] are zipped shut
     /// across (two borders become an edge of four films), and edges where
     /// four films meet pop apart by pop_separation [m] on each side into a
-    /// new film (2 pop_separation > t1_length: it is not zipped back).
+    /// new film (2 pop_separation > t1_length: it is not zipped back);
+    /// points where five regions meet pop into two Plateau points
+    /// (pop_junction_points).
     bool         t1             = false;
     double       t1_length      = 0;
     double       pop_separation = 0;
     /// Check the remeshed surface for intersections (exact predicates).
     bool         check_intersections = false;
+  };
+
+  /// Where a Plateau border vanished (T1): the point it left and the two
+  /// regions that it brought together there. The vertex pop does not pull
+  /// those two apart again while the point lasts (T1 hysteresis: the
+  /// border would come straight back), only the other way.
+  struct VanishedBorder
+  {
+    dealii::Point<3>   at;
+    std::array<int, 2> regions; ///< ascending
   };
 
   /// What one remesh did, and what it cost.
@@ -70,6 +82,10 @@ namespace lamella
   /// state.topology_version. With settings.check_intersections, a remesh
   /// that would make a clear surface intersect is made again with every
   /// edit checked for clearance (undone where it would intersect).
-  RemeshReport remesh(FilmState &state, const RemeshSettings &settings);
+  /// @p vanished: the points that vanished borders left (in: from earlier
+  /// remeshes, out: followed to where they are now, new ones added, those
+  /// gone dropped).
+  RemeshReport remesh(FilmState &state, const RemeshSettings &settings,
+                      std::vector<VanishedBorder> *vanished = nullptr);
 
 } // namespace lamella

@@ -20,13 +20,10 @@ namespace lamella
     void        initialize(FilmState &state, double dt) override;
     void        advance(FilmState &state, double dt) override;
     std::map<std::string, double> part_timings() const override { return seconds; }
-    /// The reference length (the input's mean edge) and the counts of
-    /// events, edits and T1s: a resumed run must not take them from its
-    /// remeshed mesh.
-    std::vector<double> carried_state() const override
-    {
-      return {reference_length, double(events), double(total_edits), double(total_t1)};
-    }
+    /// The reference length (the input's mean edge), the counts of events,
+    /// edits and T1s, and the points where borders vanished: a resumed run
+    /// must not take them from its remeshed mesh.
+    std::vector<double> carried_state() const override;
     void restore_carried_state(const std::vector<double> &state) override;
 
     /// What the last remesh did (tests, benchmarks).
@@ -46,6 +43,7 @@ namespace lamella
     double         minimum_quality = 0.3;
     bool           improve_input = true, t1 = true, check_intersections = true;
     RemeshReport   last;
+    std::vector<VanishedBorder> vanished;
     std::map<std::string, double> seconds;
   };
 } // namespace lamella
