@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <set>
 
 namespace lamella
 {
@@ -126,9 +127,6 @@ namespace lamella
       return collapses;
     }
 
-    /// T1 where a film is thinner than t1_length (its chords between two
-    /// of its border vertices) or a Plateau border shorter (an edge between
-    /// two junction points): shortest first, joined.
     /// The regions about vertex v.
     std::set<int> regions_at(const LocalMesh &mesh, unsigned int v)
     {
@@ -137,6 +135,11 @@ namespace lamella
         out.insert(mesh.regions[t].begin(), mesh.regions[t].end());
       return out;
     }
+
+    /// T1 where a film is thinner than t1_length (its chords between two
+    /// of its border vertices) or a Plateau border shorter (an edge between
+    /// two junction points): shortest first, joined. A vanished border's
+    /// point is recorded in @p vanished.
 
     unsigned int zip_thin_films(LocalMesh &mesh, const RemeshSettings &s, std::vector<VanishedBorder> &vanished)
     {
@@ -351,8 +354,8 @@ namespace lamella
   RemeshReport remesh(FilmState &state, const RemeshSettings &settings, std::vector<VanishedBorder> *vanished)
   {
     std::vector<VanishedBorder>       none;
-    const std::vector<VanishedBorder> vanished_before = vanished ? *vanished : none;
     std::vector<VanishedBorder>      &memory          = vanished ? *vanished : none;
+    const std::vector<VanishedBorder> vanished_before = memory;
     unsigned int n_old = 0;
     const auto   old_component = vertex_components(state.mesh, n_old);
     const auto   old_liquid    = component_masses(state, old_component, n_old);

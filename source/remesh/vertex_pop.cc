@@ -21,6 +21,12 @@ namespace lamella
       std::vector<int> label;
     };
 
+    /// Where triangle t is in the star.
+    int position(const std::vector<unsigned int> &star, unsigned int t)
+    {
+      return std::find(star.begin(), star.end(), t) - star.begin();
+    }
+
     Cones cones_at(const LocalMesh &mesh, unsigned int v, const std::vector<unsigned int> &star)
     {
       std::vector<int> parent(2 * star.size());
@@ -31,7 +37,6 @@ namespace lamella
           i = parent[i] = parent[parent[i]];
         return i;
       };
-      const auto index = [&](unsigned int t) { return int(std::find(star.begin(), star.end(), t) - star.begin()); };
       for (const unsigned int w : mesh.neighbours(v))
         {
           const auto on_edge = mesh.edge_triangles(v, w);
@@ -46,7 +51,7 @@ namespace lamella
             {
               bool         ccw   = false;
               const double angle = mesh.angle_about(t, v, w, e, reference, ccw);
-              order.emplace_back(angle, index(t), ccw ? 1 : 0);
+              order.emplace_back(angle, position(star, t), ccw ? 1 : 0);
             }
           std::sort(order.begin(), order.end());
           for (unsigned int k = 0; k < order.size(); ++k)
@@ -91,7 +96,6 @@ namespace lamella
     bool fans_at(const LocalMesh &mesh, unsigned int v, const std::vector<unsigned int> &star, const Cones &cones,
                  std::vector<FilmFan> &fans)
     {
-      const auto index = [&](unsigned int t) { return std::find(star.begin(), star.end(), t) - star.begin(); };
       std::vector<char> seen(star.size(), 0);
       for (unsigned int i = 0; i < star.size(); ++i)
         if (!seen[i])
@@ -100,7 +104,7 @@ namespace lamella
             fan.triangle = mesh.fan_at(v, star[i]);
             fan.film     = {{cones.cone[2 * i], cones.cone[2 * i + 1]}};
             for (const unsigned int t : fan.triangle)
-              seen[index(t)] = 1;
+              seen[position(star, t)] = 1;
             // Walk from an end (a link vertex on one triangle of the fan).
             std::vector<std::array<unsigned int, 2>> links;
             for (const unsigned int t : fan.triangle)
@@ -150,7 +154,7 @@ namespace lamella
                 fan.ends[end] = -1;
                 for (const unsigned int t : on_edge)
                   for (const int s : {0, 1})
-                    if (const int c = cones.cone[2 * index(t) + s]; !has(fan.film, c))
+                    if (const int c = cones.cone[2 * position(star, t) + s]; !has(fan.film, c))
                       fan.ends[end] = c;
               }
             fans.push_back(fan);
@@ -222,8 +226,7 @@ namespace lamella
         }
       // triangle[i] lies between path[i] and path[i + 1].
       for (unsigned int i = 0; i < n; ++i)
-        pop.side[std::find(star.begin(), star.end(), fan.triangle[i]) - star.begin()] =
-          i < best ? first_copy : last_copy;
+        pop.side[position(star, fan.triangle[i])] = i < best ? first_copy : last_copy;
       pop.cuts.push_back({fan.path[best], fan.triangle[best == n ? n - 1 : best], {{first_copy, last_copy}}});
     }
 
@@ -264,7 +267,7 @@ namespace lamella
               continue;
             }
           for (const unsigned int t : fan.triangle)
-            pop.side[std::find(star.begin(), star.end(), t) - star.begin()] = c;
+            pop.side[position(star, t)] = c;
         }
       if (cut.size() != 3)
         return pop;
@@ -286,12 +289,11 @@ namespace lamella
     /// where the films A|B, B|C and C|A now end; the films between A, B,
     /// C and D or E are cut at the new film's borders.
     VertexPop triangle_form(const LocalMesh &mesh, unsigned int v, const std::vector<unsigned int> &star,
-                            const std::vector<FilmFan> &fans, const std::vector<int> &regions, int D, int E,
-                            const std::vector<int> &label)
+                            const std::vector<FilmFan> &fans, int D, int E, const std::vector<int> &label)
     {
       VertexPop        pop;
       std::vector<int> abc;
-      for (const int r : regions)
+      for (int r = 0; r < 5; ++r)
         if (r != D && r != E)
           abc.push_back(r);
       pop.side.assign(star.size(), -1);
@@ -316,7 +318,7 @@ namespace lamella
               ++count[c];
               towards[c] = unit(middle);
               for (const unsigned int t : fan.triangle)
-                pop.side[std::find(star.begin(), star.end(), t) - star.begin()] = c;
+                pop.side[position(star, t)] = c;
             }
           else
             axis += (has(fan.film, D) ? 1. : -1.) * unit(middle);
@@ -427,30 +429,25 @@ namespace lamella
         // pull apart into two such points on a new border of three films.
         if (cones.label.size() != 5)
           continue;
-        const std::vector<int> regions{0, 1, 2, 3, 4};
-        // The one pair that does not touch there.
+        // The one pair of cones that does not touch there.
         int          D = -1, E = -1;
         unsigned int apart_pairs = 0;
-        for (unsigned int i = 0; i < regions.size(); ++i)
-          for (unsigned int j = i + 1; j < regions.size(); ++j)
-            if (std::none_of(fans.begin(), fans.end(), [&](const FilmFan &f) {
-                  return has(f.film, regions[i]) && has(f.film, regions[j]);
-                }))
+        for (int i = 0; i < 5; ++i)
+          for (int j = i + 1; j < 5; ++j)
+            if (std::none_of(fans.begin(), fans.end(), [&](const FilmFan &f) { return has(f.film, i) && has(f.film, j); }))
               {
-                D = regions[i];
-                E = regions[j];
+                D = i;
+                E = j;
                 ++apart_pairs;
               }
         if (apart_pairs != 1)
-          continue;
-        if (D < 0)
           continue;
         const std::array<int, 2> DE{{std::min(cones.label[D], cones.label[E]), std::max(cones.label[D], cones.label[E])}};
         const bool came_together = std::any_of(vanished.begin(), vanished.end(), [&](const VanishedBorder &b) {
           return b.regions == DE && b.at.distance(mesh.x[v]) < radius;
         });
         const VertexPop apart = came_together ? VertexPop() : edge_form(mesh, v, star, fans, D, E);
-        const VertexPop touch = triangle_form(mesh, v, star, fans, regions, D, E, cones.label);
+        const VertexPop touch = triangle_form(mesh, v, star, fans, D, E, cones.label);
         const VertexPop &best = touch.rate < apart.rate ? touch : apart;
         if (!(best.rate < 0))
           continue;

@@ -17,16 +17,17 @@ namespace lamella
   /// region from itself is not taken. Returns the number of chains popped.
   unsigned int pop_four_film_edges(LocalMesh &mesh, double separation);
 
-  /// T1 at a point (Da et al. 2015's vertex pop): where five regions meet
-  /// at one vertex (six Plateau borders, as a vanished border leaves;
-  /// Plateau's laws allow four regions), the two regions that do not touch
-  /// there and whose pull apart lowers the area most are pulled apart: the
-  /// vertex becomes two junction points @p separation [m] either side of
-  /// it on a new border of the three films between the other regions. A
-  /// point whose every pull would raise the area stays (so a border that
-  /// just vanished does not come straight back). Returns the pops made.
-  /// Where a border vanished (@p vanished, followed within @p radius),
-  /// the two regions it brought together are not pulled apart again.
+  /// T1 at a point (Da et al. 2015's vertex pop): where five regions (as
+  /// cones: a region can meet itself there) meet at one vertex, six
+  /// Plateau borders as a vanished border leaves, exactly one pair does not
+  /// touch. Either that pair is pulled further apart (edge form: two
+  /// junction points @p separation [m] either side of the vertex on a new
+  /// border of the other three films) or brought into contact (triangle
+  /// form: a new triangular film); the one that lowers the film area more
+  /// is made, none where both would raise it. Where a border vanished
+  /// (@p vanished, within @p radius), the edge form that would pull the
+  /// two regions it brought together apart again is not made (hysteresis).
+  /// Returns the pops made.
   unsigned int pop_junction_points(LocalMesh &mesh, double separation,
                                    const std::vector<VanishedBorder> &vanished, double radius);
 } // namespace lamella
