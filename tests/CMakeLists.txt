@@ -52,7 +52,8 @@ add_test(NAME interference_colour COMMAND test_interference_colour)
 # Reliability (doc/reliability.md): bit-identical restart, refused damaged
 # checkpoints, interruption by signals, SIGKILL at random instants.
 lamella_test_program(test_restart flow_coupled flow_trapezoidal flow_tr_bdf2 flow_upwind flow_split flow_bfecc_sphere waves_crank_nicolson
-  waves_symplectic transport motion_bubble motion_catenoid mesh_from_checkpoint damaged old_checkpoint remesh_double_bubble)
+  waves_symplectic transport motion_bubble motion_catenoid mesh_from_checkpoint damaged old_checkpoint remesh_double_bubble
+  remesh_four_bubbles_t1)
 add_test(NAME interruption COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interruption_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 add_test(NAME kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 # A checkpoint resumes only its own run: copied ones refused, moved folders continue.

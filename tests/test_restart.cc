@@ -115,8 +115,9 @@ namespace
 
   /// N steps in one go against N/2 + resume + N/2.
   void bit_identical(const std::string &label, const std::string &scene,
-                     const std::vector<std::string> &overrides, double dt, unsigned int n)
+                     const std::vector<std::string> &overrides, double dt, unsigned int n, unsigned int split = 0)
   {
+    const unsigned int half = split > 0 ? split : n / 2;
     const std::string whole = scratch(label + "-whole"), parts = scratch(label + "-parts");
     auto              settings = overrides;
     settings.push_back("Simulation/Time step=" + number(dt));
@@ -127,8 +128,8 @@ namespace
     const RunSummary full = uninterrupted.run();
 
     auto first_half = settings;
-    first_half.insert(first_half.end(), {"Simulation/End time=" + number(n / 2 * dt),
-                                         "Output/Checkpoint interval=" + std::to_string(n / 2)});
+    first_half.insert(first_half.end(), {"Simulation/End time=" + number(half * dt),
+                                         "Output/Checkpoint interval=" + std::to_string(half)});
     Simulation first(scene, outputs(first_half, parts));
     first.run();
     const auto       resumed = Simulation::resume(parts, {"Simulation/End time=" + number(n * dt)});
@@ -140,12 +141,12 @@ namespace
           first.identity().run_id + " -> " + resumed->identity().run_id);
 
     const std::string diff = differences(uninterrupted.state(), resumed->state());
-    check(label + ": " + std::to_string(n) + " steps vs " + std::to_string(n / 2) + " + resume + " +
-            std::to_string(n - n / 2) + ", fields that differ in any bit",
+    check(label + ": " + std::to_string(n) + " steps vs " + std::to_string(half) + " + resume + " +
+            std::to_string(n - half) + ", fields that differ in any bit",
           diff == "none" && resumed->state().step == n, diff);
     check(label + ": state digests", full.state_digest == rest.state_digest,
           full.state_digest + " vs " + rest.state_digest);
-    check(label + ": resumed from step", rest.first_step == n / 2, rest.first_step, std::to_string(n / 2));
+    check(label + ": resumed from step", rest.first_step == half, rest.first_step, std::to_string(half));
     const std::string csv_a = contents(whole + "/diagnostics.csv"),
                       csv_b = contents(parts + "/diagnostics.csv");
     check(label + ": diagnostics.csv byte-identical (drift against the original start)",
@@ -422,6 +423,19 @@ namespace
     bit_identical("double_bubble_merge (remesh every step + semi-implicit normal motion)",
                   source + "/prm/double_bubble_merge.prm", {"Remeshing/Interval=1"}, 0.002, 20);
   }
+
+  /// Resumed at step 295, between a T1's border collapse (step 294) and
+  /// the vertex pop (step 300) of the four-bubble scene (coarse, as
+  /// test_motion's): the
+  /// checkpoint carries where the border vanished, without which the
+  /// resumed run would pull the point straight back apart.
+  void remesh_four_bubbles_t1()
+  {
+    bit_identical("four_bubbles_t1 (T1 collapse, then the vertex pop after the resume)",
+                  source + "/prm/four_bubbles_t1.prm",
+                  {"Mesh/Bubble cluster/Mesh size=0.005", "Normal motion/Volume change time=0.6"}, 0.002, 302,
+                  295);
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -442,5 +456,6 @@ int main(int argc, char **argv)
                     {"mesh_from_checkpoint", mesh_from_checkpoint},
                     {"damaged", damaged},
                     {"old_checkpoint", old_checkpoint},
-                    {"remesh_double_bubble", remesh_double_bubble}});
+                    {"remesh_double_bubble", remesh_double_bubble},
+                    {"remesh_four_bubbles_t1", remesh_four_bubbles_t1}});
 }
