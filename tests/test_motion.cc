@@ -17,6 +17,7 @@
 #include <lamella/physics/normal_motion.h>
 #include <lamella/physics/surface_motion.h>
 
+#include <lamella/remesh/intersections.h>
 #include <lamella/remesh/remesher.h>
 
 #include "film_fixtures.h"
@@ -916,6 +917,49 @@ namespace
     check("four bubbles: liquid through the T1", s.final.mass_drift < 1e-13, s.final.mass_drift, "< 1e-13");
   }
 
+  /// The authors' 10bubbles.obj moving (remesh + normal motion, dt 1 ms):
+  /// its films meet almost tangentially and start at 2.8 m/s, so without
+  /// the clearance two films cross in the second step (the remesh's check
+  /// stops the run). With it the surface never intersects (checked after
+  /// every step, exact predicates), vertices are held where films come
+  /// near, and the air volumes stay exact although the held vertices take
+  /// no part in their correction.
+  void ten_bubbles_clearance()
+  {
+    const std::string obj = shared_mesh("10bubbles.obj"), labels = shared_mesh("10bubbles_flabel.txt");
+    if (obj.empty() || labels.empty())
+      std::exit(77);
+    Simulation   sim(source_dir + "/benchmarks/ten_bubbles.prm",
+                     quiet({"Mesh/File/File name=" + obj, "Mesh/File/Face labels=" + labels,
+                            "Simulation/Stages=remesh, normal motion", "Normal motion/Minimum quality=0.005",
+                            "Simulation/End time=0.015"}));
+    unsigned int crossing_steps = 0, held = 0;
+    double       drift          = 0;
+    sim.observe_steps([&](const FilmState &state) {
+      crossing_steps += !intersecting_triangles(state.mesh, 1).empty();
+      held += state.report.clearance_limited;
+      const auto volume = region_volumes(state.mesh);
+      for (unsigned int r = 1; r < volume.size() && r < state.air_volume_target.size(); ++r)
+        if (state.air_volume_target[r] > 0)
+          drift = std::max(drift, std::abs(volume[r] / state.air_volume_target[r] - 1));
+    });
+    std::string stopped;
+    try
+      {
+        sim.run();
+      }
+    catch (const std::exception &e)
+      {
+        stopped = e.what();
+      }
+    std::cout << "  steps " << sim.state().step << ", vertex steps held " << held << "\n";
+    check("10bubbles moving: 15 steps without a stop", stopped.empty() && sim.state().step == 15,
+          stopped.empty() ? std::to_string(sim.state().step) + " steps" : stopped);
+    check("10bubbles moving: no step leaves intersecting films", crossing_steps == 0, crossing_steps, "0");
+    check("10bubbles moving: vertices held by the clearance", held > 0, held, "> 0");
+    check("10bubbles moving: air volumes with held vertices", drift < 1e-10, drift, "< 1e-10");
+  }
+
   /// A vertex on a Plateau border moves in the plane normal to the border
   /// (its normal space has dimension 2: the films' tension may pull it
   /// along the border, but the border is no film and moving it along
@@ -1387,5 +1431,6 @@ int main(int argc, char **argv)
                                 {"mass_round_off", mass_round_off}, {"auto_solver", auto_solver},
                                 {"double_bubble_merge", double_bubble_merge},
                                 {"remeshed_equilibria", remeshed_equilibria},
-                                {"four_bubbles_border_collapse", four_bubbles_border_collapse}});
+                                {"four_bubbles_border_collapse", four_bubbles_border_collapse},
+                                {"ten_bubbles_clearance", ten_bubbles_clearance}});
 }

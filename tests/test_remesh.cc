@@ -301,6 +301,57 @@ namespace
     check("four films on one edge: labels agree with the order about every edge", disagree == 0, disagree, "0");
   }
 
+  /// Adaptivity by the thickness: a sphere whose film thickens tenfold
+  /// across a band round its equator (h = 500 nm (1 + 0.9 tanh(z / w)),
+  /// w = R / 10) and is nearly uniform elsewhere. With Thickness variation
+  /// 0.1 the edges in the band end up finer than at the poles (curvature
+  /// taken out by a wide Curvature angle), each component's liquid kept.
+  void thickness_adaptivity()
+  {
+    const double R = 0.02, w = 0.1 * R;
+    FilmState    state = film_at_rest(icosphere({0, 0, 0}, R, 3), [&](const dealii::Point<3> &p) {
+      return 500e-9 * (1 + 0.9 * std::tanh(p[2] / w));
+    });
+    unsigned int   n = 0;
+    const auto     parts = vertex_components(state.mesh, n);
+    const auto     start = component_masses(state, parts, n);
+    RemeshSettings s;
+    s.target_length      = mean_edge_length(state.mesh);
+    s.passes             = 6;
+    s.adaptive           = true;
+    s.curvature_angle    = 100;
+    s.thickness_variation = 0.1;
+    s.min_length         = 0.2 * s.target_length;
+    s.max_length         = 1.5 * s.target_length;
+    remesh(state, s);
+    // Mean edge length in the band |z| < w and near the poles |z| > R / 2.
+    const EdgeIncidence edges(state.mesh);
+    double              band = 0, poles = 0;
+    unsigned int        n_band = 0, n_poles = 0;
+    for (const auto &e : edges.vertices)
+      {
+        const auto  &a = state.mesh.vertices[e[0]], &b = state.mesh.vertices[e[1]];
+        const double z = std::abs(0.5 * (a[2] + b[2])), l = a.distance(b);
+        if (z < w)
+          band += l, ++n_band;
+        else if (z > 0.5 * R)
+          poles += l, ++n_poles;
+      }
+    band /= n_band;
+    poles /= n_poles;
+    unsigned int m         = 0;
+    const auto   new_parts = vertex_components(state.mesh, m);
+    const auto   now       = component_masses(state, new_parts, m);
+    std::cout << "  mean edge in the band " << band / s.target_length << " L, near the poles "
+              << poles / s.target_length << " L (" << state.mesh.n_vertices() << " vertices)\n";
+    check("thickness adaptivity: edges across the thickness band finer than near the poles", band < 0.5 * poles,
+          band / poles, "< 0.5");
+    check("thickness adaptivity: the band's edges at most 0.6 L", band < 0.6 * s.target_length,
+          band / s.target_length, "< 0.6 L");
+    check("thickness adaptivity: liquid kept", m == 1 && std::abs(now[0] / start[0] - 1) < 1e-13,
+          std::abs(now[0] / start[0] - 1), "< 1e-13");
+  }
+
   /// The authors' 10bubbles.obj (read from ../shared/meshes, never copied):
   /// 43 edges where four films meet and triangles of quality 0.0175. The
   /// input remesh with T1 pops must leave three films on every border edge,
@@ -402,5 +453,6 @@ int main(int argc, char **argv)
                                 {"liquid_through_edits", liquid_through_edits},
                                 {"velocity_transfer", velocity_transfer},
                                 {"t1_pairing", t1_pairing},
-                                {"ten_bubbles_plateau", ten_bubbles_plateau}});
+                                {"ten_bubbles_plateau", ten_bubbles_plateau},
+                                {"thickness_adaptivity", thickness_adaptivity}});
 }

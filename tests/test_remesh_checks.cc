@@ -61,20 +61,6 @@ namespace
     return best;
   }
 
-  /// The authors' benchmark meshes: $LAMELLA_SHARED_MESHES, else ../shared/meshes
-  /// beside the checkout (as the benchmarks find them). "" if absent: the
-  /// project's tests must not depend on them (/work/shared/meshes/README.md).
-  std::string shared_mesh(const std::string &name)
-  {
-    const char       *env  = std::getenv("LAMELLA_SHARED_MESHES");
-    const std::string file = (env ? std::string(env) : std::string(LAMELLA_SOURCE_DIR) + "/../shared/meshes") + "/" + name;
-    if (std::filesystem::exists(file))
-      return file;
-    if (!env && std::filesystem::exists("/work/shared/meshes/" + name))
-      return "/work/shared/meshes/" + name; // this machine type's copy
-    std::cout << "SKIP " << name << ": " << file << " not found (set LAMELLA_SHARED_MESHES)\n";
-    return "";
-  }
 
   void intersect_sphere()
   {
@@ -233,6 +219,79 @@ namespace
         std::printf("TIME one check, giantBubble.obj: %.1f ms (best of 3)\n", ms);
       }
   }
+
+  /// The motion's clearance (FilmClearance) where the answer is known: a
+  /// triangle standing on its tip g above another's interior, of another
+  /// film, moved down by g; the same as one film folded (turned 90
+  /// degrees); and nothing where the moves cannot close the gap by a
+  /// third, where both triangles move together, or where the two are
+  /// parallel pieces of one film.
+  void clearance_exact()
+  {
+    const double g     = 0.01;
+    // A (vertices 0-2) first or B (3-5) first: the tip is then the first
+    // or the second triangle's vertex of the pair.
+    const auto scene = [&](int b_region, bool parallel, bool b_first = false) {
+      SurfaceMesh mesh = triangles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.25, 0.25, g},
+                                    parallel ? dealii::Point<3>(1.25, 0.25, g) : dealii::Point<3>(-0.25, 0.25, 1 + g),
+                                    parallel ? dealii::Point<3>(0.25, 1.25, g) : dealii::Point<3>(0.75, 0.25, 1 + g),
+                                    {5, 5, 5}, {6, 5, 5}, {5, 6, 5}},
+                                   {{{0, 1, 2}}, {{3, 4, 5}}, {{6, 7, 8}}});
+      mesh.regions = {{{1, 0}}, {{b_region, 0}}, {{3, 0}}};
+      if (b_first)
+        {
+          std::swap(mesh.triangles[0], mesh.triangles[1]);
+          std::swap(mesh.regions[0], mesh.regions[1]);
+        }
+      return mesh;
+    };
+    // B (vertices 3-5) moved down by @p down, and everything by @p all.
+    const auto clearance = [&](const SurfaceMesh &mesh, double down, double all) {
+      std::vector<dealii::Tensor<1, 3>> move(9);
+      for (unsigned int v = 0; v < 9; ++v)
+        {
+          move[v][0] = all;
+          move[v][2] = v >= 3 && v < 6 ? -down : 0.;
+        }
+      FilmClearance gaps(mesh, move);
+      return gaps.clearance(move);
+    };
+    const auto worst_error = [&](const std::vector<double> &c) {
+      double e = 0;
+      for (unsigned int v = 0; v < 6; ++v)
+        e = std::max(e, std::abs(c[v] - g));
+      return e;
+    };
+    const auto across = clearance(scene(2, false), g, 0);
+    check("clearance, a tip g above another film: every vertex of both triangles at g", worst_error(across) < 1e-15,
+          worst_error(across), "< 1e-15");
+    check("clearance, the third film far away: not measured", std::isinf(across[6]), across[6], "inf");
+    const auto fold = clearance(scene(1, false), g, 0);
+    check("clearance, one film folded by 90 degrees: measured, g", worst_error(fold) < 1e-15, worst_error(fold),
+          "< 1e-15");
+    const auto swapped = clearance(scene(2, false, true), g, 0);
+    check("clearance, the same with the triangles' order swapped", worst_error(swapped) < 1e-15,
+          worst_error(swapped), "< 1e-15");
+    const auto half = clearance(scene(2, false), 0.5 * g, 0);
+    check("clearance, moves that close half the gap (more than a third): measured, g", worst_error(half) < 1e-15,
+          worst_error(half), "< 1e-15");
+    // Edges crossing: B's edge slants down over A's edge, nearest g / sqrt 2
+    // above it, its ends and A's corners farther from the other triangle.
+    SurfaceMesh crossing = triangles({{0, 0, 0}, {1, 0, 0}, {0.5, -1, 0}, {0.5, -0.5, g + 0.5}, {0.5, 0.5, g - 0.5},
+                                      {0.5, -0.5, 1 + g}, {5, 5, 5}, {6, 5, 5}, {5, 6, 5}},
+                                     {{{0, 1, 2}}, {{3, 4, 5}}, {{6, 7, 8}}});
+    crossing.regions  = {{{1, 0}}, {{2, 0}}, {{3, 0}}};
+    const auto edges  = clearance(crossing, g, 0);
+    check("clearance, edges crossing g / sqrt 2 apart: every vertex of both at that",
+          std::abs(edges[0] - g / std::sqrt(2.)) < 1e-15 && std::abs(edges[4] - g / std::sqrt(2.)) < 1e-15,
+          edges[0] / g, "0.7071 g");
+    const auto slow = clearance(scene(2, false), 0.3 * g, 0);
+    check("clearance, moves that close less than a third of g: none", std::isinf(slow[3]), slow[3], "inf");
+    const auto together = clearance(scene(2, false), 0, 10 * g);
+    check("clearance, both films carried 10 g together: none", std::isinf(together[3]), together[3], "inf");
+    const auto layered = clearance(scene(1, true), g, 0);
+    check("clearance, two parallel pieces of one film: none (no fold)", std::isinf(layered[3]), layered[3], "inf");
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -241,5 +300,6 @@ int main(int argc, char **argv)
                    {{"intersect_sphere", intersect_sphere},
                     {"intersect_two_spheres", intersect_two_spheres},
                     {"intersect_fold", intersect_fold},
-                    {"intersect_foam", intersect_foam}});
+                    {"intersect_foam", intersect_foam},
+                    {"clearance_exact", clearance_exact}});
 }

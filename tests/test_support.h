@@ -26,6 +26,23 @@
 
 namespace lamella::testing
 {
+#ifdef LAMELLA_SOURCE_DIR
+  /// The authors' benchmark meshes: $LAMELLA_SHARED_MESHES, else ../shared/meshes
+  /// beside the checkout (as the benchmarks find them). "" if absent: the
+  /// project's tests must not depend on them (/work/shared/meshes/README.md).
+  inline std::string shared_mesh(const std::string &name)
+  {
+    const char       *env  = std::getenv("LAMELLA_SHARED_MESHES");
+    const std::string file = (env ? std::string(env) : std::string(LAMELLA_SOURCE_DIR) + "/../shared/meshes") + "/" + name;
+    if (std::filesystem::exists(file))
+      return file;
+    if (!env && std::filesystem::exists("/work/shared/meshes/" + name))
+      return "/work/shared/meshes/" + name; // this machine type's copy
+    std::cout << "SKIP " << name << ": " << file << " not found (set LAMELLA_SHARED_MESHES)\n";
+    return "";
+  }
+#endif
+
   inline int &failures()
   {
     static int n = 0;

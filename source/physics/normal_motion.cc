@@ -56,6 +56,13 @@ namespace lamella
                       "the mesh, not the film: the thickness is re-sampled at the slid vertices (a "
                       "uniform film stays uniform; each component keeps its liquid exactly), not "
                       "stretched. 0: none.");
+    prm.declare_entry("Clearance", "true", Patterns::Bool(),
+                      "Step limiting that keeps films apart: a vertex whose step would take it more than a "
+                      "third of its clearance to another film (the least distance from it, its edges and "
+                      "triangles to the other films' nearby) moves only that far, its normal velocity "
+                      "scaled down alike (an inelastic contact), so no two films pass through each other "
+                      "in a step. Costs a box search per step on meshes of several films; none on one "
+                      "film. A film folding onto itself is left to Minimum quality.");
     prm.declare_entry("Minimum quality", "0.05", Patterns::Double(0, 1),
                       "The run stops when a triangle's shape quality (4 sqrt(3) area / sum of squared "
                       "edges, 1 equilateral) falls below this (the 'remesh' stage keeps it above). An input "
@@ -77,6 +84,7 @@ namespace lamella
     volume_change_time = prm.get_double("Volume change time");
     relaxation         = prm.get_double("Tangential relaxation");
     minimum_quality    = prm.get_double("Minimum quality");
+    keep_clearance     = prm.get_bool("Clearance");
     // What initialize() checks against the mesh and dt, blamed on its line.
     for (const char *entry : {"Bubble volumes", "Volume change time", "Minimum quality"})
       origin[entry] = prm.describe(entry);
@@ -328,6 +336,66 @@ namespace lamella
       }
   }
 
+  std::vector<Tangent> NormalMotion::volume_correction(const FilmState &state, double dt,
+                                                       const std::vector<Tangent> &relax,
+                                                       const std::vector<double>  &weight) const
+  {
+    const unsigned int   n = state.mesh.n_vertices();
+    std::vector<Tangent> correction(n);
+    if (air->bubbles().empty())
+      return correction;
+    std::vector<dealii::Point<3>> corrected(state.mesh.vertices);
+    for (unsigned int i = 0; i < n; ++i)
+      corrected[i] += dt * state.normal_velocity[i] + (relax.empty() ? Tangent() : relax[i]);
+    const std::vector<dealii::Point<3>> unconstrained = corrected;
+    air->correct(state.mesh, corrected, *spaces, weight, state.air_volume_target);
+    for (unsigned int i = 0; i < n; ++i)
+      correction[i] = corrected[i] - unconstrained[i];
+    return correction;
+  }
+
+  void NormalMotion::hold_to_clearance(FilmState &state, double dt, std::vector<Tangent> &relax,
+                                       std::vector<double> &weight, std::vector<Tangent> &correction)
+  {
+    const unsigned int n       = state.mesh.n_vertices();
+    const auto         move_of = [&](unsigned int i) {
+      return dt * state.normal_velocity[i] + (relax.empty() ? Tangent() : relax[i]);
+    };
+    // The pairs found for twice the first moves: the corrections grow
+    // where vertices are held.
+    std::vector<Tangent> move(n);
+    for (unsigned int i = 0; i < n; ++i)
+      move[i] = move_of(i) + correction[i];
+    FilmClearance gaps(state.mesh, move, 2);
+    for (unsigned int round = 0; round < 5; ++round)
+      {
+        const auto clearance = gaps.clearance(move);
+        bool       held      = false;
+        for (unsigned int i = 0; i < n; ++i)
+          if (weight[i] > 0 && 3 * move[i].norm() > clearance[i])
+            {
+              // The vertex goes a third of its clearance (its own move cut
+              // short: an inelastic contact), and the air volumes are
+              // restored by the others.
+              if (const double length = move_of(i).norm(); 3 * length > clearance[i])
+                {
+                  const double scale = clearance[i] / (3 * length);
+                  state.normal_velocity[i] *= scale;
+                  if (!relax.empty())
+                    relax[i] *= scale;
+                }
+              weight[i] = 0;
+              held      = true;
+              ++state.report.clearance_limited;
+            }
+        if (!held)
+          return;
+        correction = volume_correction(state, dt, relax, weight);
+        for (unsigned int i = 0; i < n; ++i)
+          move[i] = move_of(i) + correction[i];
+      }
+  }
+
   void NormalMotion::advance(FilmState &state, double dt)
   {
     PartClock  clock(seconds);
@@ -347,29 +415,24 @@ namespace lamella
 
     // Positions: the film's step, then tangential relaxation (a slide of
     // the mesh along the film, which moves no liquid), then the air
-    // volumes restored at the slid positions (a motion of the film again).
-    std::vector<dealii::Point<3>> x(state.mesh.vertices);
-    std::vector<Tangent>          relax;
+    // volumes restored at the slid positions (a motion of the film again),
+    // with the vertices that would come too near another film held.
+    std::vector<Tangent> relax;
     if (relaxation > 0)
       relax = tangential_relaxation(state, *spaces, relaxation);
-    for (unsigned int i = 0; i < x.size(); ++i)
-      x[i] += dt * state.normal_velocity[i];
     state.air_volume_target = target_volumes(state.time + dt);
-    if (!air->bubbles().empty())
-      {
-        std::vector<dealii::Point<3>> corrected = x;
-        for (unsigned int i = 0; i < x.size() && !relax.empty(); ++i)
-          corrected[i] += relax[i];
-        const std::vector<dealii::Point<3>> unconstrained = corrected;
-        air->correct(state.mesh, corrected, *spaces, inverse_mass, state.air_volume_target);
-        for (unsigned int i = 0; i < x.size(); ++i)
-          {
-            const Tangent correction = corrected[i] - unconstrained[i];
-            x[i] += correction;
-            state.normal_velocity[i] += correction / dt;
-          }
-      }
+    std::vector<double>  weight     = inverse_mass;
+    std::vector<Tangent> correction = volume_correction(state, dt, relax, weight);
     lap("air volume");
+    if (keep_clearance)
+      hold_to_clearance(state, dt, relax, weight, correction);
+    lap("clearance");
+    std::vector<dealii::Point<3>> x(state.mesh.vertices);
+    for (unsigned int i = 0; i < x.size(); ++i)
+      {
+        x[i] += dt * state.normal_velocity[i] + correction[i];
+        state.normal_velocity[i] += correction[i] / dt;
+      }
     move_surface(state, x, relax.empty() ? nullptr : &relax, &component, n_components, stars.get());
     lap("move surface");
 

@@ -9,11 +9,14 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Intersections_3/Segment_3_Triangle_3.h>
 #include <CGAL/Intersections_3/Triangle_3_Triangle_3.h>
+#include <CGAL/Distance_3/Point_3_Triangle_3.h>
+#include <CGAL/Distance_3/Segment_3_Segment_3.h>
 #include <CGAL/box_intersection_d.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace lamella
 {
@@ -257,6 +260,130 @@ namespace lamella
     if (pairs.size() > max_pairs)
       pairs.resize(max_pairs);
     return pairs;
+  }
+
+  FilmClearance::FilmClearance(const SurfaceMesh &mesh, const std::vector<dealii::Tensor<1, 3>> &move, double margin)
+    : mesh(mesh)
+  {
+    const bool labelled = mesh.regions.size() == mesh.n_triangles();
+    const auto film = [&](unsigned int t) { return std::minmax(mesh.regions[t][0], mesh.regions[t][1]); };
+    bool       several = false;
+    for (unsigned int t = 1; labelled && t < mesh.n_triangles() && !several; ++t)
+      several = film(t) != film(0);
+    if (!several)
+      return;
+    // Each triangle's box swept along margin x 3 times its vertices' moves
+    // (the broad phase of a continuous collision test): films carried
+    // along together sweep apart, whatever their speed.
+    const double                      sweep = 3 * margin;
+    const unsigned int                n     = mesh.n_triangles();
+    std::vector<TriangleBox>          boxes(n);
+    std::vector<dealii::Tensor<1, 3>> normal(n);
+    centre.resize(n);
+    radius.assign(n, 0.);
+    for (unsigned int t = 0; t < n; ++t)
+      {
+        const auto &v = mesh.triangles[t];
+        centre[t]     = (mesh.vertices[v[0]] + mesh.vertices[v[1]] + mesh.vertices[v[2]]) / 3.;
+        for (const unsigned int k : v)
+          radius[t] = std::max(radius[t], centre[t].distance(mesh.vertices[k]));
+        normal[t] = dealii::cross_product_3d(mesh.vertices[v[1]] - mesh.vertices[v[0]],
+                                             mesh.vertices[v[2]] - mesh.vertices[v[0]]);
+        if (normal[t].norm() > 0)
+          normal[t] /= normal[t].norm();
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            double lo = mesh.vertices[v[0]][d], hi = lo;
+            for (const unsigned int k : v)
+              for (const double x : {mesh.vertices[k][d], mesh.vertices[k][d] + sweep * move[k][d]})
+                {
+                  lo = std::min(lo, x);
+                  hi = std::max(hi, x);
+                }
+            boxes[t].lo[d] = rounded_down(lo);
+            boxes[t].hi[d] = -rounded_down(-hi);
+          }
+        boxes[t].triangle = t;
+      }
+    // Kept where the pair's relative moves, times the margin, could close
+    // a third of the distance of their bounding spheres; of one film, a
+    // smooth film's neighbours are no risk: only folds.
+    const auto found = [&](const TriangleBox &p, const TriangleBox &q) {
+      const unsigned int t = p.triangle, s = q.triangle;
+      if (film(t) == film(s))
+        {
+          if (normal[t] * normal[s] > 0.5)
+            return;
+          unsigned int shared = 0;
+          for (const unsigned int v : mesh.triangles[t])
+            for (const unsigned int w : mesh.triangles[s])
+              shared += v == w;
+          if (shared >= 2)
+            return;
+        }
+      const double apart   = centre[t].distance(centre[s]) - radius[t] - radius[s];
+      double       closing = 0;
+      for (const unsigned int i : mesh.triangles[t])
+        for (const unsigned int j : mesh.triangles[s])
+          closing = std::max(closing, (move[i] - move[j]).norm_square());
+      if (sweep * std::sqrt(closing) > apart)
+        pairs.push_back({{std::min(t, s), std::max(t, s)}});
+    };
+    CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), found, std::ptrdiff_t(1000));
+    gap.assign(pairs.size(), std::numeric_limits<double>::quiet_NaN());
+  }
+
+  std::vector<double> FilmClearance::clearance(const std::vector<dealii::Tensor<1, 3>> &move)
+  {
+    std::vector<double> out(mesh.n_vertices(), std::numeric_limits<double>::infinity());
+    using Kernel     = CGAL::Exact_predicates_inexact_constructions_kernel;
+    const auto point = [&](unsigned int v) {
+      const auto &x = mesh.vertices[v];
+      return Kernel::Point_3(x[0], x[1], x[2]);
+    };
+    const auto has = [](const std::array<unsigned int, 3> &t, unsigned int v) {
+      return t[0] == v || t[1] == v || t[2] == v;
+    };
+    for (unsigned int k = 0; k < pairs.size(); ++k)
+      {
+        const auto [t, s] = pairs[k];
+        const auto &a = mesh.triangles[t], &b = mesh.triangles[s];
+        double      closing = 0;
+        for (const unsigned int i : a)
+          for (const unsigned int j : b)
+            closing = std::max(closing, (move[i] - move[j]).norm());
+        if (!(3 * closing > centre[t].distance(centre[s]) - radius[t] - radius[s]))
+          continue;
+        if (std::isnan(gap[k]))
+          {
+            // The least distance between the features they do not share
+            // (all of them for disjoint triangles: the triangles' distance).
+            const Kernel::Triangle_3 ta(point(a[0]), point(a[1]), point(a[2])), tb(point(b[0]), point(b[1]), point(b[2]));
+            double                   g = std::numeric_limits<double>::infinity();
+            for (unsigned int m = 0; m < 3; ++m)
+              {
+                if (!has(b, a[m]))
+                  g = std::min(g, CGAL::squared_distance(point(a[m]), tb));
+                if (!has(a, b[m]))
+                  g = std::min(g, CGAL::squared_distance(point(b[m]), ta));
+                for (unsigned int l = 0; l < 3; ++l)
+                  {
+                    const unsigned int p = a[m], q = a[(m + 1) % 3], r = b[l], u = b[(l + 1) % 3];
+                    if (p != r && p != u && q != r && q != u)
+                      g = std::min(g, CGAL::squared_distance(Kernel::Segment_3(point(p), point(q)),
+                                                             Kernel::Segment_3(point(r), point(u))));
+                  }
+              }
+            gap[k] = std::sqrt(g);
+          }
+        // Every vertex of both gets it: any of them moving carries part of
+        // either triangle across the gap.
+        if (3 * closing > gap[k])
+          for (const auto *tri : {&a, &b})
+            for (const unsigned int v : *tri)
+              out[v] = std::min(out[v], gap[k]);
+      }
+    return out;
   }
 
   bool triangles_meet(const std::array<unsigned int, 3> &ia, const std::array<dealii::Point<3>, 3> &a,

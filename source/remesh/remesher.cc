@@ -37,7 +37,8 @@ namespace lamella
     }
 
     /// The target edge length at each vertex: uniform, or finer where the
-    /// film bends (the normal turns by curvature_angle along an edge).
+    /// film bends (the normal turns by curvature_angle along an edge) or
+    /// its thickness changes (by thickness_variation of its mean).
     std::vector<double> vertex_targets(const LocalMesh &mesh, const RemeshSettings &s)
     {
       std::vector<double> target(mesh.n_vertices(), s.target_length);
@@ -51,9 +52,18 @@ namespace lamella
       for (auto &n : normal)
         if (n.norm() > 0)
           n /= n.norm();
-      std::vector<double> curvature(mesh.n_vertices(), 0.);
+      std::vector<double> curvature(mesh.n_vertices(), 0.), thickness_gradient(mesh.n_vertices(), 0.);
+      const auto         &h = mesh.vertex_fields[0];
       for (const auto &e : live_edges(mesh))
         {
+          // |grad h| / h along the edge: refined, the edge's share of the
+          // change shrinks with it (the split's h is linear along it).
+          if (const double mean = 0.5 * (h[e[0]] + h[e[1]]); s.thickness_variation > 0 && mean > 0)
+            {
+              const double g = std::abs(h[e[0]] - h[e[1]]) / (mean * mesh.length(e[0], e[1]));
+              thickness_gradient[e[0]] = std::max(thickness_gradient[e[0]], g);
+              thickness_gradient[e[1]] = std::max(thickness_gradient[e[1]], g);
+            }
           // Film edges only: at a border the films' normals differ by the
           // 120 degrees between them, which is no curvature.
           if (mesh.edge_triangles(e[0], e[1]).size() != 2)
@@ -64,8 +74,10 @@ namespace lamella
         }
       for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
         {
-          const double wanted = curvature[v] > 0 ? s.curvature_angle / curvature[v] : s.max_length;
-          target[v]           = std::clamp(wanted, s.min_length, s.max_length);
+          double wanted = curvature[v] > 0 ? s.curvature_angle / curvature[v] : s.max_length;
+          if (thickness_gradient[v] > 0)
+            wanted = std::min(wanted, s.thickness_variation / thickness_gradient[v]);
+          target[v] = std::clamp(wanted, s.min_length, s.max_length);
         }
       return target;
     }

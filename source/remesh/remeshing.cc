@@ -40,10 +40,15 @@ namespace lamella
                       "Tangential relaxation after each remesh (fraction of the way to the centroid); the "
                       "film is re-sampled, not stretched. 0: none.");
     prm.declare_entry("Adaptive", "false", Patterns::Bool(),
-                      "Finer where the film bends: an edge turns the normal by at most Curvature angle, "
-                      "between Minimum length and Maximum length.");
+                      "Finer where the film bends (an edge turns the normal by at most Curvature angle) "
+                      "and where its thickness changes (Thickness variation), between Minimum length and "
+                      "Maximum length.");
     prm.declare_entry("Curvature angle", "0.2", Patterns::Double(0),
                       "Read only with Adaptive: the normal's turn [rad] along one edge.");
+    prm.declare_entry("Thickness variation", "0", Patterns::Double(0),
+                      "Read only with Adaptive: the largest change of the thickness along one edge, as a "
+                      "fraction of its mean there (e.g. 0.05: finer across drainage fronts and rim "
+                      "bumps); 0: the thickness does not refine.");
     prm.declare_entry("Minimum length", "0.5", Patterns::Double(0),
                       "Read only with Adaptive: shortest target, in Length unit.");
     prm.declare_entry("Maximum length", "2", Patterns::Double(0),
@@ -85,6 +90,7 @@ namespace lamella
     if (settings.adaptive)
       {
         settings.curvature_angle = prm.get_positive("Curvature angle");
+        settings.thickness_variation = prm.get_double("Thickness variation");
         min_length               = prm.get_positive("Minimum length");
         max_length               = prm.get_positive("Maximum length");
         if (!(min_length < max_length))

@@ -39,6 +39,8 @@ namespace lamella
     /// points without four borders (0 where the laws hold).
     unsigned int remesh_edits = 0, t1_events = 0;
     unsigned int borders_not_three = 0, junctions_not_four = 0;
+    /// Vertices whose step the clearance to another film cut short, in this step.
+    unsigned int clearance_limited = 0;
   };
 
   /// Film mass per connected component (the quantity the physics must

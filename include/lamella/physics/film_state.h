@@ -36,6 +36,8 @@ namespace lamella
     unsigned int t1_events         = 0;
     unsigned int remesh_edits_total = 0;
     unsigned int t1_events_total    = 0;
+    /// Vertices whose step the normal motion's clearance cut short.
+    unsigned int clearance_limited  = 0;
 
     void add_solve(unsigned int iterations, double relative_residual)
     {

@@ -7,6 +7,7 @@
 #include <lamella/physics/air_volume.h>
 #include <lamella/physics/stage.h>
 #include <lamella/physics/surface_motion.h>
+#include <lamella/remesh/intersections.h>
 
 #include <memory>
 
@@ -58,11 +59,20 @@ namespace lamella
     void step_semi_implicit(FilmState &state, double dt, const std::vector<double> &inverse_mass,
                             const std::vector<Tangent> &force);
     std::vector<double> target_volumes(double time) const;
+    /// Per vertex, the move that restores the air volumes after the step
+    /// dt v + @p relax, weighted by @p weight (w_i; 0 holds a vertex).
+    std::vector<Tangent> volume_correction(const FilmState &state, double dt, const std::vector<Tangent> &relax,
+                                           const std::vector<double> &weight) const;
+    /// Holds every vertex whose move (step and correction) would be more
+    /// than a third of its clearance to another film: its step cut to that,
+    /// its weight in the correction 0, and the correction made again.
+    void hold_to_clearance(FilmState &state, double dt, std::vector<Tangent> &relax, std::vector<double> &weight,
+                           std::vector<Tangent> &correction);
 
     std::map<std::string, double>  seconds;
     std::string                    integrator = "semi-implicit";
     double                         damping = 0, volume_change_time = 1, relaxation = 0, minimum_quality = 0.05;
-    bool                           check_stability = true, weight = true;
+    bool                           check_stability = true, weight = true, keep_clearance = true;
     std::map<int, double>          requested_volume;
     /// Parameters::describe() of the entries initialize() checks.
     std::map<std::string, std::string> origin;

@@ -23,9 +23,12 @@ namespace lamella
     double       smoothing       = 0.5; ///< tangential relaxation fraction per pass
     unsigned int passes          = 2;
     /// Adaptivity: finer where the film bends (an edge turns the normal by
-    /// at most curvature_angle), between min_length and max_length [m].
+    /// at most curvature_angle) and where its thickness changes (h changes
+    /// along an edge by at most thickness_variation of its mean there; 0:
+    /// not by thickness), between min_length and max_length [m].
     bool         adaptive        = false;
     double       curvature_angle = 0.2;
+    double       thickness_variation = 0;
     double       min_length = 0, max_length = 0;
     /// T1 both ways: films thinner than t1_length [m] are zipped shut
     /// across (two borders become an edge of four films), and edges where
