@@ -88,6 +88,16 @@ done
 [ $runs_ok -eq 1 ] && pass "each run in study/run-K (diagnostics.csv to steps 20, 40, 80)"
 
 if command -v gnuplot > /dev/null; then
+  # lamella renders the chart itself when gnuplot is there, and says so.
+  png=$work/wave/study/convergence.png
+  if [ "$(od -An -tx1 -N8 "$png" 2> /dev/null | tr -d ' \n')" = 89504e470d0a1a0a ] &&
+     grep -qF "; chart: $png (gnuplot $work/wave/study/convergence.gp redraws it)" "$work/out" &&
+     [ ! -e "$png.tmp" ]; then
+    pass "the study renders convergence.png and names it"
+  else
+    fail "the study did not render convergence.png (or does not name it)"
+  fi
+  rm -f "$png"
   (cd / && gnuplot "$work/wave/study/convergence.gp") 2> "$work/gp_err"
   if [ "$(head -c 4 "$work/wave/study/convergence.png" 2> /dev/null | tail -c 3)" = "PNG" ] &&
      [ ! -s "$work/gp_err" ]; then

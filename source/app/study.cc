@@ -6,12 +6,15 @@
 #include <lamella/base/errors.h>
 #include <lamella/base/parameters.h>
 #include <lamella/io/atomic_file.h>
+#include <lamella/io/diagnostics_plot.h>
+#include <lamella/io/external_program.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <iostream>
 #include <ostream>
 
 namespace lamella
@@ -113,7 +116,8 @@ namespace lamella
         << "here = ARG0[1:strlen(ARG0) - strlen('convergence.gp')]\n"
         << "set datafile separator ','\n"
         << "set terminal pngcairo size 800,600\n"
-        << "set output here.'convergence.png'\n"
+        << "if (!exists('out')) out = here.'convergence.png'\n"
+        << "set output out\n"
         << "set logscale xy\n"
         << "set xlabel 'wall time per run [s]'\n"
         << "set ylabel 'final RMS error against the analytic solution [nm]'\n"
@@ -289,7 +293,16 @@ namespace lamella
     for (const auto &path : paths)
       title += " " + path;
     write_chart(gp_file, title, error_column, error_column + (reference.column.empty() ? 1 : 2), 1);
-    out << "table: " << csv_file << "; chart: gnuplot " << gp_file << " (writes convergence.png)"
-        << std::endl;
+    // Drawn when gnuplot is there; else the script says how.
+    const std::string png   = (fs::path(directory) / "convergence.png").string();
+    std::string       chart = "gnuplot " + gp_file + " (writes convergence.png)";
+    if (!find_program("gnuplot").empty())
+      {
+        if (const std::string problem = draw_chart(gp_file, png); problem.empty())
+          chart = png + " (gnuplot " + gp_file + " redraws it)";
+        else
+          std::cerr << "lamella: warning: " << problem << std::endl;
+      }
+    out << "table: " << csv_file << "; chart: " << chart << std::endl;
   }
 } // namespace lamella
