@@ -7,7 +7,9 @@
 #include <lamella/base/errors.h>
 #include <lamella/io/atomic_file.h>
 #include <lamella/io/checkpoint.h>
+#include <lamella/io/diagnostics_plot.h>
 #include <lamella/io/output.h>
+#include <lamella/io/ply_export.h>
 #include <lamella/io/progress.h>
 #include <lamella/mesh/mesh_source.h>
 #include <lamella/advection/advection_settings.h>
@@ -140,9 +142,19 @@ namespace lamella
     prm.declare_entry("Directory", "output", Patterns::Anything(),
                       "Folder for VTU/PVD, HDF5/XDMF, diagnostics.csv and "
                       "summary.json, created if missing; empty: write nothing.");
-    prm.declare_entry("Formats", "vtu", Patterns::MultipleSelection("vtu|hdf5"),
+    prm.declare_entry("Formats", "vtu", Patterns::MultipleSelection("vtu|hdf5|ply"),
                       "Field output: 'vtu' (+ .pvd time series for ParaView), "
-                      "'hdf5' (+ .xdmf), both, or empty for none.");
+                      "'hdf5' (+ .xdmf), 'ply' (meshes with thickness_nm and the "
+                      "interference colour per vertex for Blender and other renderers, "
+                      "NAME_ply/ + index.csv; tools/blender_load_films.py), any of "
+                      "them, or empty for none.");
+    prm.declare_entry("PLY encoding", "binary", Patterns::Selection("binary|ascii"),
+                      "How 'ply' files are written: 'binary' (little-endian, compact) "
+                      "or 'ascii' (readable).");
+    prm.declare_entry("Plots", "true", Patterns::Bool(),
+                      "At the end of the run draw diagnostics.png beside diagnostics.csv "
+                      "with gnuplot (diagnostics.gp redraws it); without gnuplot on PATH "
+                      "the run says so in one line and goes on.");
     prm.declare_entry("Interval", "0", Patterns::Integer(0),
                       "Write fields every this many steps (0: first and last only).");
     prm.declare_entry("Diagnostics interval", "1", Patterns::Integer(0),
@@ -160,6 +172,7 @@ namespace lamella
     LinearSolverSettings::declare_parameters(prm);
     AdvectionSettings::declare_parameters(prm);
     render::FilmRenderer::declare_parameters(prm);
+    render::Movie::declare_parameters(prm);
     Registry<Stage>::declare_all(prm);
   }
 
@@ -250,6 +263,9 @@ namespace lamella
       const auto formats = prm.get_list("Formats");
       write_vtu  = std::find(formats.begin(), formats.end(), "vtu") != formats.end();
       write_hdf5 = std::find(formats.begin(), formats.end(), "hdf5") != formats.end();
+      write_ply  = std::find(formats.begin(), formats.end(), "ply") != formats.end();
+      ply_binary = prm.get("PLY encoding") == "binary";
+      plots      = prm.get_bool("Plots");
       output_interval      = prm.get_integer("Interval");
       diagnostics_interval = prm.get_integer("Diagnostics interval");
       progress             = prm.get_bool("Progress");
@@ -259,6 +275,7 @@ namespace lamella
     }
 
     renderer.parse_parameters(prm);
+    movie.parse_parameters(prm);
 
     if (checkpoint && steps < checkpoint->film.step)
       {
@@ -537,10 +554,16 @@ namespace lamella
                                                : Diagnostics(film);
     FieldWriter          fields(output_directory, name, writes && write_vtu,
                                 writes && write_hdf5);
+    PlyWriter            meshes(output_directory, name, ply_binary);
+    const bool           any_fields = write_vtu || write_hdf5 || write_ply;
 
     Vector     exact_values;
     const auto output_fields = [&]() {
       dealii::TimerOutput::Scope scope(timer, "output");
+      if (write_ply)
+        meshes.write(film);
+      if (!write_vtu && !write_hdf5)
+        return;
       if (!exact_thickness)
         return fields.write(film);
       exact_thickness->set_time(film.time);
@@ -551,6 +574,8 @@ namespace lamella
 
     // Images: one PNG per interval into NAME_images/, numbered by step.
     const bool images = writes && renderer.interval() > 0;
+    // The movie's frames: this session's images, after a resumed run's.
+    std::vector<std::string> image_files;
     const auto write_image = [&]() {
       dealii::TimerOutput::Scope scope(timer, "images");
       std::ostringstream file;
@@ -568,6 +593,7 @@ namespace lamella
           throw OutputError(e.what());
         }
       rename_into_place(file.str() + ".tmp", file.str());
+      image_files.push_back(file.str());
     };
 
     RunSummary summary;
@@ -627,6 +653,10 @@ namespace lamella
                            "it restarts at step " << film.step << "\n";
             if (writes && (write_vtu || write_hdf5))
               fields.continue_series(resumed->fields);
+            if (writes && write_ply)
+              meshes.continue_index(film.step);
+            if (images)
+              image_files = earlier_images();
           }
         else
           {
@@ -635,7 +665,7 @@ namespace lamella
             summary.initial = diagnostics.measure(film, exact_thickness.get());
             summary.final   = summary.initial;
             diagnostics.append(summary.initial);
-            if (writes && (write_vtu || write_hdf5))
+            if (writes && any_fields)
               output_fields();
             if (images)
               write_image();
@@ -711,7 +741,7 @@ namespace lamella
                 summary.final = diagnostics.measure(film, exact_thickness.get());
                 diagnostics.append(summary.final);
               }
-            const bool field_output = writes && (write_vtu || write_hdf5) &&
+            const bool field_output = writes && any_fields &&
                                       (last || stop || (output_interval && n % output_interval == 0));
             if (field_output)
               output_fields();
@@ -783,6 +813,9 @@ namespace lamella
               summary.diagnosis = failure.what();
             }
         }
+    // After the summary: a run killed while encoding still has it.
+    if (writes && summary.status != "output failed")
+      finish_pictures(image_files);
     last_summary = summary;
     if (summary.status == "numerical breakdown")
       throw NumericalBreakdown(summary.diagnosis);
@@ -793,6 +826,45 @@ namespace lamella
     if (summary.status == "output failed")
       throw OutputError(summary.diagnosis);
     return summary;
+  }
+
+  void Simulation::finish_pictures(const std::vector<std::string> &images) const
+  {
+    const auto warn = [](const std::string &problem) {
+      if (!problem.empty())
+        std::cerr << "lamella: warning: " << problem << std::endl;
+    };
+    if (plots)
+      warn(plot_diagnostics(output_directory + "/diagnostics.csv"));
+    if (renderer.interval() > 0 && movie.enabled())
+      warn(movie.assemble(images, renderer.interval() * dt, output_directory + "/" + name + ".mp4"));
+  }
+
+  std::vector<std::string> Simulation::earlier_images() const
+  {
+    namespace fs = std::filesystem;
+    // NAME_images/NAME_STEP.png, in the order of their steps.
+    std::vector<std::pair<unsigned long, std::string>> found;
+    const std::string prefix = name + "_";
+    std::error_code   ec;
+    for (const auto &entry : fs::directory_iterator(output_directory + "/" + name + "_images", ec))
+      {
+        const std::string file = entry.path().filename().string();
+        if (file.size() <= prefix.size() + 4 || file.rfind(prefix, 0) != 0 ||
+            file.substr(file.size() - 4) != ".png")
+          continue;
+        const std::string digits = file.substr(prefix.size(), file.size() - prefix.size() - 4);
+        if (digits.find_first_not_of("0123456789") != std::string::npos)
+          continue;
+        const unsigned long step = std::stoul(digits);
+        if (step <= film.step)
+          found.emplace_back(step, entry.path().string());
+      }
+    std::sort(found.begin(), found.end());
+    std::vector<std::string> files;
+    for (const auto &f : found)
+      files.push_back(f.second);
+    return files;
   }
 
   void Simulation::write_summary(const RunSummary &s) const

@@ -9,6 +9,7 @@
 #include <lamella/physics/film_state.h>
 #include <lamella/physics/stage.h>
 #include <lamella/render/film_renderer.h>
+#include <lamella/render/movie.h>
 
 #include <functional>
 #include <map>
@@ -108,6 +109,11 @@ namespace lamella
     /// "step N (t = a -> b s), stage 'S': " for a message about this step.
     std::string where(const std::string &stage) const;
     void write_summary(const RunSummary &summary) const;
+    /// After a run that wrote its files: diagnostics.png and the movie of
+    /// @p images, each a one-line warning on stderr when it cannot be made.
+    void finish_pictures(const std::vector<std::string> &images) const;
+    /// The images of earlier sessions of a resumed run, up to its step.
+    std::vector<std::string> earlier_images() const;
 
     dealii::ParameterHandler handler;
     Parameters               prm;
@@ -122,9 +128,11 @@ namespace lamella
     std::unique_ptr<dealii::Function<3>> exact_thickness; ///< [m], or null
 
     render::FilmRenderer renderer;
+    render::Movie        movie;
 
     std::string  output_directory;
     bool         write_vtu = true, write_hdf5 = false, progress = true;
+    bool         write_ply = false, ply_binary = true, plots = true;
     unsigned int output_interval = 0, diagnostics_interval = 1;
     unsigned int checkpoint_interval = 0;
 

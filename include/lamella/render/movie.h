@@ -1,0 +1,53 @@
+#pragma once
+
+// The run's images as a film: an H.264 MP4 made by Debian's ffmpeg
+// command (doc/rendering.md, "Movies", says why the command and not the
+// libav* libraries).
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+#include <vector>
+
+namespace lamella
+{
+  class Parameters; // lamella/base/parameters.h
+} // namespace lamella
+
+namespace lamella::render
+{
+  class Movie
+  {
+  public:
+    /// Declares its entries in subsection "Images" (beside FilmRenderer's).
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    /// Reads them; a rate or speed that is not positive is an InputError.
+    void parse_parameters(lamella::Parameters &prm);
+
+    bool   enabled() const { return wanted; }
+    double frames_per_second() const { return fps; }
+    /// Simulated seconds per second of video; 0: one video frame per image.
+    double playback_speed() const { return speed; }
+
+    /// How many frames and seconds the video of @p n_images images, taken
+    /// every @p image_spacing simulated seconds, has: every image is shown
+    /// for image_spacing / playback speed (or one frame), at the video's
+    /// own frame rate, images repeated or dropped to fit.
+    unsigned int n_frames(unsigned int n_images, double image_spacing) const;
+
+    /// Encodes @p images (PNG files in order) into @p mp4, atomically
+    /// (written to a temporary name, renamed when ffmpeg succeeded).
+    /// Returns "" on success, else one line saying why there is no movie
+    /// (no ffmpeg on PATH, ffmpeg's own first complaint).
+    std::string assemble(const std::vector<std::string> &images, double image_spacing,
+                         const std::string &mp4) const;
+
+  private:
+    /// Images per second of video.
+    double image_rate(double image_spacing) const;
+
+    bool   wanted = true;
+    double fps    = 25;
+    double speed  = 0;
+  };
+} // namespace lamella::render

@@ -1,0 +1,117 @@
+#include <lamella/base/errors.h>
+#include <lamella/base/parameters.h>
+#include <lamella/io/atomic_file.h>
+#include <lamella/io/external_program.h>
+#include <lamella/render/movie.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+namespace lamella::render
+{
+  void Movie::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Images");
+    prm.declare_entry("Movie", "true", Patterns::Bool(),
+                      "At the end of the run (also when it is interrupted or breaks "
+                      "down: the images so far) make NAME.mp4 in Output/Directory from "
+                      "the images, H.264 with Debian's ffmpeg; only when Interval > 0. "
+                      "Without ffmpeg on PATH the run says so in one line and goes on.");
+    prm.declare_entry("Frames per second", "25", Patterns::Double(),
+                      "Frame rate of the movie, > 0.");
+    prm.declare_entry("Playback speed", "0", Patterns::Double(),
+                      "Simulated seconds shown per second of movie (e.g. 0.1: slowed "
+                      "down ten times); images are repeated or dropped to fill the "
+                      "frames. 0: every image is one frame, whatever time it spans.");
+    prm.leave_subsection();
+  }
+
+  void Movie::parse_parameters(Parameters &prm)
+  {
+    Subsection s(prm, "Images");
+    wanted = prm.get_bool("Movie");
+    fps    = prm.get_double("Frames per second");
+    if (!(fps > 0) || !std::isfinite(fps))
+      prm.fail("Frames per second", "the frame rate must be positive");
+    speed = prm.get_double("Playback speed");
+    if (!(speed >= 0) || !std::isfinite(speed))
+      prm.fail("Playback speed", "must be positive (simulated seconds per second of movie), "
+                                 "or 0 for one frame per image");
+  }
+
+  double Movie::image_rate(double image_spacing) const
+  {
+    return speed > 0 ? speed / image_spacing : fps;
+  }
+
+  unsigned int Movie::n_frames(unsigned int n_images, double image_spacing) const
+  {
+    return std::max(1l, std::lround(n_images * fps / image_rate(image_spacing)));
+  }
+
+  std::string Movie::assemble(const std::vector<std::string> &images, double image_spacing,
+                              const std::string &mp4) const
+  {
+    namespace fs = std::filesystem;
+    if (images.empty())
+      return "no images: " + mp4 + " not made";
+    const std::string ffmpeg = find_program("ffmpeg");
+    if (ffmpeg.empty())
+      return "no ffmpeg on PATH: " + mp4 + " not made (Images/Movie = false leaves it out)";
+
+    // ffmpeg reads numbered images without gaps; the run's are numbered by
+    // step, so they are linked as 0, 1, 2, ... into a folder of their own.
+    const std::string tmp   = mp4 + ".tmp";
+    const fs::path    links = tmp + ".frames";
+    std::error_code   ec;
+    fs::remove_all(links, ec);
+    fs::create_directories(links, ec);
+    for (unsigned int k = 0; k < images.size() && !ec; ++k)
+      {
+        std::ostringstream link;
+        link << std::setw(6) << std::setfill('0') << k << ".png";
+        fs::create_symlink(fs::absolute(images[k]), links / link.str(), ec);
+      }
+    if (ec)
+      {
+        fs::remove_all(links, ec);
+        return mp4 + " not made: cannot link its frames: " + ec.message();
+      }
+
+    std::ostringstream in_rate, out_rate, hold;
+    in_rate << std::setprecision(12) << image_rate(image_spacing);
+    out_rate << std::setprecision(12) << fps;
+    hold << std::setprecision(12) << 1 / image_rate(image_spacing);
+    // The last image held for its own time (tpad), then resampled to the
+    // movie's rate (fps) and padded to even sides (yuv420p halves them);
+    // -frames cuts the held copy to the frames the images span.
+    const std::vector<std::string> arguments = {
+      ffmpeg, "-nostdin", "-y", "-loglevel", "error", "-framerate", in_rate.str(),
+      "-i", (links / "%06d.png").string(),
+      "-vf", "tpad=stop_mode=clone:stop_duration=" + hold.str() + ",fps=" + out_rate.str() +
+               ",pad=ceil(iw/2)*2:ceil(ih/2)*2",
+      "-frames:v", std::to_string(n_frames(images.size(), image_spacing)),
+      "-c:v", "libx264", "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", tmp};
+    const auto result = run_program(arguments, tmp + ".log");
+    fs::remove_all(links, ec);
+    if (!result.ok)
+      {
+        std::remove(tmp.c_str());
+        return mp4 + " not made: " + result.problem;
+      }
+    try
+      {
+        rename_into_place(tmp, mp4);
+      }
+    catch (const OutputError &e)
+      {
+        return e.what();
+      }
+    return "";
+  }
+} // namespace lamella::render
