@@ -59,6 +59,8 @@ add_test(NAME kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_t
 # A checkpoint resumes only its own run: copied ones refused, moved folders continue.
 add_test(NAME resume_identity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_identity_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 add_test(NAME readme_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
+# Movie, diagnostics plot and PLY export read back by ffprobe and Python.
+add_test(NAME media COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/media_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 # A misspelt case name must fail, not pass with nothing run.
 add_test(NAME runner_rejects_unknown_case
