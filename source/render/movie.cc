@@ -49,11 +49,6 @@ namespace lamella::render
     return speed > 0 ? speed / image_spacing : fps;
   }
 
-  unsigned int Movie::n_frames(unsigned int n_images, double image_spacing) const
-  {
-    return std::max(1l, std::lround(n_images * fps / image_rate(image_spacing)));
-  }
-
   std::string Movie::assemble(const std::vector<std::string> &images, double image_spacing,
                               const std::string &mp4) const
   {
@@ -83,19 +78,17 @@ namespace lamella::render
         return mp4 + " not made: cannot link its frames: " + ec.message();
       }
 
-    std::ostringstream in_rate, out_rate, hold;
-    in_rate << std::setprecision(12) << image_rate(image_spacing);
+    // A film shorter than one frame would have none: it gets one.
+    std::ostringstream in_rate, out_rate;
+    in_rate << std::setprecision(12) << std::min(image_rate(image_spacing), images.size() * fps);
     out_rate << std::setprecision(12) << fps;
-    hold << std::setprecision(12) << 1 / image_rate(image_spacing);
-    // The last image held for its own time (tpad), then resampled to the
-    // movie's rate (fps) and padded to even sides (yuv420p halves them);
-    // -frames cuts the held copy to the frames the images span.
+    // Resampled to the movie's rate by the fps filter (which holds the
+    // last image for its own time too, so N images at rate r make
+    // round(N fps / r) frames), padded to even sides (yuv420p halves them).
     const std::vector<std::string> arguments = {
       ffmpeg, "-nostdin", "-y", "-loglevel", "error", "-framerate", in_rate.str(),
       "-i", (links / "%06d.png").string(),
-      "-vf", "tpad=stop_mode=clone:stop_duration=" + hold.str() + ",fps=" + out_rate.str() +
-               ",pad=ceil(iw/2)*2:ceil(ih/2)*2",
-      "-frames:v", std::to_string(n_frames(images.size(), image_spacing)),
+      "-vf", "fps=" + out_rate.str() + ",pad=ceil(iw/2)*2:ceil(ih/2)*2",
       "-c:v", "libx264", "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", tmp};
     const auto result = run_program(arguments, tmp + ".log");
     fs::remove_all(links, ec);

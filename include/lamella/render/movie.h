@@ -29,13 +29,10 @@ namespace lamella::render
     /// Simulated seconds per second of video; 0: one video frame per image.
     double playback_speed() const { return speed; }
 
-    /// How many frames and seconds the video of @p n_images images, taken
-    /// every @p image_spacing simulated seconds, has: every image is shown
-    /// for image_spacing / playback speed (or one frame), at the video's
-    /// own frame rate, images repeated or dropped to fit.
-    unsigned int n_frames(unsigned int n_images, double image_spacing) const;
-
-    /// Encodes @p images (PNG files in order) into @p mp4, atomically
+    /// Encodes @p images (PNG files in order, taken every @p image_spacing
+    /// simulated seconds) into @p mp4: each image shown for image_spacing /
+    /// playback speed (or one frame), at the movie's own frame rate,
+    /// images repeated or dropped to fit; atomically
     /// (written to a temporary name, renamed when ffmpeg succeeded).
     /// Returns "" on success, else one line saying why there is no movie
     /// (no ffmpeg on PATH, ffmpeg's own first complaint).
