@@ -119,9 +119,14 @@ png=$work/frames/diagnostics.png
 # 11 images 0.01 s apart, each shown 0.2 s: 2.2 s at 10 fps = 22 frames.
 run slow -s "Images/Playback speed=0.05"
 expect_movie "playback speed 0.05 s per s" "$work/slow/scene.mp4" 22 2.200000
-# 4 s of film per second: each image 1/400 s, the 11 of them 0.0275 s: 1 frame
-run fast -s "Images/Playback speed=4" -s "Images/Frames per second=40"
-expect_movie "playback speed 4 s per s at 40 fps" "$work/fast/scene.mp4" 1 0.025000
+# 40 s of film per second: the 11 images span 1/400 s, under a frame: one.
+run fast -s "Images/Playback speed=40" -s "Images/Frames per second=40"
+expect_movie "playback speed 40 s per s at 40 fps: one frame" "$work/fast/scene.mp4" 1 0.025000
+
+# --- a resumed run's movie has the earlier session's images ---------------------
+run resumed -s "Simulation/End time=0.05" -s "Output/Checkpoint interval=5"
+"$lamella" --resume "$work/resumed" -s "Simulation/End time=0.1" > "$work/resumed.out" 2> "$work/resumed.err"
+expect_movie "resumed at step 5 of 10" "$work/resumed/scene.mp4" 11 1.100000
 
 # --- switched off ----------------------------------------------------------------
 run off -s "Images/Movie=false" -s "Output/Plots=false"

@@ -102,8 +102,8 @@ def main():
         lo, hi = float(d["min_thickness_nm"]), float(d["max_thickness_nm"])
         rel = max(abs(min(h) - lo) / lo, abs(max(h) - hi) / hi)
         check(rel < 1e-6 and abs(float(entry["time"]) - float(d["time"])) < 1e-12,
-              "%s: thickness range %.9g..%.9g nm, diagnostics.csv %.9g..%.9g (rel %.2e)"
-              % (entry["file"], min(h), max(h), lo, hi, rel))
+              "%s: thickness range %.9g..%.9g nm, diagnostics.csv %.9g..%.9g (rel %.2e); t %s s, there %s s"
+              % (entry["file"], min(h), max(h), lo, hi, rel, entry["time"], d["time"]))
         if step == 0:
             worst = 0.0
             for v, hv in zip(vertices, h):
