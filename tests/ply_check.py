@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Reads lamella's PLY export back with nothing but Python's standard
-library (never lamella's code) and checks it against what the run says
-independently: the initial thickness expression at the vertices and the
-min/max thickness of diagnostics.csv at every exported step.
+library and checks it against what the run says independently: the initial
+thickness expression at the vertices and the min/max thickness of
+diagnostics.csv at every exported step. Never with lamella's code:
+tools/blender_load_films.py has a reader of its own, deliberately not
+shared with this one.
 
 Usage: ply_check.py PLY_FOLDER DIAGNOSTICS_CSV VERTICES TRIANGLES EXPRESSION
 EXPRESSION is the scene's initial thickness in nm as a Python expression
