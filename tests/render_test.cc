@@ -430,7 +430,9 @@ namespace
                  {"Images/Field of view=0", "Images/Field of view"},
                  {"Images/Width=0", "Images/Width"},
                  {"Images/Height=9000", "Images/Height"},
-                 {"Images/Exposure=0", "Images/Exposure"}};
+                 {"Images/Exposure=0", "Images/Exposure"},
+                 {"Images/Anti-aliasing=0", "Images/Anti-aliasing"},
+                 {"Images/Anti-aliasing=9", "Images/Anti-aliasing"}};
     for (const auto &c : cases)
       {
         const std::string m = error(fine, {c.override_text});
@@ -447,6 +449,69 @@ namespace
             renderer.background() == 0.18 && renderer.exposure() == 1,
           "interval " + std::to_string(renderer.interval()) + ", " + std::to_string(c.width) +
             " x " + std::to_string(c.height) + ", fov " + text(c.field_of_view_degrees));
+  }
+
+  // 8: anti-aliasing. The face-on square's left edge is at x = 50.5 -
+  // 50.5 * 0.1 / tan(10 deg) = 21.86 pixels: pixel 21 is 14 % film. One
+  // ray per pixel sees it as backdrop; 4 x 4 rays see 1 of 4 columns of
+  // sub-pixels (centres 21.125 ... 21.875) on the film, so the pixel is a
+  // quarter film, three quarters backdrop, averaged in linear light. The
+  // interior and the backdrop stay as they were.
+  void anti_aliasing(FilmRenderer &renderer)
+  {
+    renderer.set_camera(axis_camera());
+    const double exposure = renderer.exposure();
+    renderer.set_exposure(10); // a bright film: the mix is far from both
+    const SurfaceMesh film = square(dealii::Point<3>(0, 0, 0), vec(0.1, 0, 0), vec(0, 0, 0.1), 7);
+    const std::vector<double> h(film.n_vertices(), 550 * nm);
+    const RgbImage one = renderer.image(film, h);
+    renderer.set_anti_aliasing(4);
+    const RgbImage sixteen = renderer.image(film, h);
+    renderer.set_anti_aliasing(1);
+    renderer.set_exposure(exposure);
+    write_png(results_dir() + "/render_anti_aliasing_4x4.png", sixteen);
+
+    const unsigned char backdrop = srgb_byte(renderer.background());
+    const auto same = [](const RgbImage &a, const RgbImage &b, unsigned int x, unsigned int y, int levels) {
+      for (unsigned int k = 0; k < 3; ++k)
+        if (std::abs(int(a.at(x, y)[k]) - int(b.at(x, y)[k])) > levels)
+          return false;
+      return true;
+    };
+    check("4 x 4 rays: the interior as with one ray (within 1 level)", same(one, sixteen, 50, 50, 1) &&
+          same(one, sixteen, 30, 70, 1), text(linear_pixel(sixteen, 50, 50)));
+    check("4 x 4 rays: the backdrop exactly", same(one, sixteen, 5, 50, 0) && one.at(5, 50)[0] == backdrop,
+          std::to_string(sixteen.at(5, 50)[0]));
+    check("one ray: pixel 21 is backdrop, 22 film", one.at(21, 50)[1] == backdrop && one.at(22, 50)[1] != backdrop,
+          std::to_string(one.at(21, 50)[1]) + ", " + std::to_string(one.at(22, 50)[1]));
+    const LinearRGB mixed = linear_pixel(sixteen, 21, 50), inside = linear_pixel(sixteen, 22, 50);
+    const double    grey  = decode_srgb(backdrop / 255.0);
+    bool            quarter = true;
+    std::string     fractions;
+    for (unsigned int k = 0; k < 3; ++k)
+      {
+        // The film's share of the pixel's light, in each channel that
+        // differs and is not clipped to white (the rays' light is averaged
+        // before the clip, so a clipped channel's share is larger).
+        if (std::abs(inside[k] - grey) < 0.05 || inside[k] > 0.99)
+          continue;
+        const double f = (mixed[k] - grey) / (inside[k] - grey);
+        fractions += text(f) + " ";
+        quarter = quarter && std::abs(f - 0.25) < 0.02;
+      }
+    check("4 x 4 rays: the edge pixel is a quarter film in linear light", quarter && !fractions.empty(),
+          "film fraction per channel " + fractions);
+
+    bool refused = false;
+    try
+      {
+        renderer.set_anti_aliasing(0);
+      }
+    catch (const std::invalid_argument &)
+      {
+        refused = true;
+      }
+    check("anti-aliasing 0 is refused", refused && renderer.anti_aliasing() == 1, refused ? "refused" : "accepted");
   }
 
   // The Embree scene is built once per topology; a static mesh costs no
@@ -549,6 +614,7 @@ int main(int argc, char **argv)
      {"flat_film_tilted", [&] { flat_film_tilted(renderer()); }},
      {"sphere", [&] { sphere(renderer()); }},
      {"png_file", [&] { png_file(renderer()); }},
+     {"anti_aliasing", [&] { anti_aliasing(renderer()); }},
      {"parameters", parameters},
      {"scene_cache", scene_cache},
      {"timing", timing}});

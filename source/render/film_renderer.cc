@@ -110,11 +110,12 @@ namespace lamella::render
         half_width  = half_height * double(c.width) / double(c.height);
       }
 
-      // Through the centre of pixel (x, y), x to the right, y down.
-      Vector direction(unsigned int x, unsigned int y, unsigned int width, unsigned int height) const
+      // Through the point (x, y) of the image, in pixels from its top left
+      // corner, x to the right, y down (pixel (i, j)'s centre: i + 0.5, j + 0.5).
+      Vector direction(double x, double y, unsigned int width, unsigned int height) const
       {
-        const double u = (2.0 * (x + 0.5) / width - 1.0) * half_width;
-        const double v = (2.0 * (y + 0.5) / height - 1.0) * half_height;
+        const double u = (2.0 * x / width - 1.0) * half_width;
+        const double v = (2.0 * y / height - 1.0) * half_height;
         const Vector d = forward + u * right + v * down;
         return d / d.norm();
       }
@@ -338,6 +339,11 @@ namespace lamella::render
                       "the backdrop or the light transmitted through the film. "
                       "Above 1 makes the faint true colours stronger against the "
                       "backdrop. Must be positive.");
+    prm.declare_entry("Anti-aliasing", "1", Patterns::Integer(),
+                      "Rays per pixel side, 1 to 8: N casts N x N rays on a regular "
+                      "grid inside each pixel and averages their light before the sRGB "
+                      "encoding, so silhouettes and facet edges are smooth (N^2 times "
+                      "the cost); 1: one ray through the pixel's centre.");
     prm.leave_subsection();
   }
 
@@ -372,6 +378,18 @@ namespace lamella::render
 
     backdrop            = prm.get_double("Background");
     reflection_exposure = prm.get_positive("Exposure");
+    const long side     = prm.get_integer("Anti-aliasing");
+    if (side < 1 || side > long(max_anti_aliasing))
+      prm.fail("Anti-aliasing", "must be 1 to " + std::to_string(max_anti_aliasing) + " rays per pixel side");
+    rays_per_side = side;
+  }
+
+  void FilmRenderer::set_anti_aliasing(unsigned int side)
+  {
+    if (side < 1 || side > max_anti_aliasing)
+      throw std::invalid_argument("FilmRenderer: anti-aliasing must be 1 to " +
+                                  std::to_string(max_anti_aliasing) + " rays per pixel side");
+    rays_per_side = side;
   }
 
   void FilmRenderer::set_camera(const Camera &camera)
@@ -501,14 +519,25 @@ namespace lamella::render
       return light;
     };
 
-    const unsigned int width = view.width, height = view.height;
+    const unsigned int width = view.width, height = view.height, side = rays_per_side;
     dealii::parallel::apply_to_subranges(
       0u, height,
       [&](const unsigned int first_row, const unsigned int end_row) {
         for (unsigned int y = first_row; y < end_row; ++y)
           for (unsigned int x = 0; x < width; ++x)
             {
-              const LinearRGB c = trace(frame.direction(x, y, width, height));
+              // The mean light of side x side rays at the centres of a
+              // regular grid of sub-pixels, in linear light: the pixel's
+              // average radiance, encoded once.
+              LinearRGB c{{0.0, 0.0, 0.0}};
+              for (unsigned int j = 0; j < side; ++j)
+                for (unsigned int i = 0; i < side; ++i)
+                  {
+                    const LinearRGB ray = trace(frame.direction(x + (i + 0.5) / side, y + (j + 0.5) / side,
+                                                                width, height));
+                    for (unsigned int k = 0; k < 3; ++k)
+                      c[k] += ray[k] / (side * side);
+                  }
               unsigned char *pixel = picture.at(x, y);
               for (unsigned int k = 0; k < 3; ++k)
                 pixel[k] = srgb_byte(c[k]);

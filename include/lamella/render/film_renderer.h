@@ -81,6 +81,8 @@ namespace lamella::render
     /// Film layers a ray crosses at most; the light left after the last one
     /// is taken to see the backdrop.
     static constexpr unsigned int max_layers = 16;
+    /// Rays per pixel side at most (64 rays a pixel).
+    static constexpr unsigned int max_anti_aliasing = 8;
 
     struct Statistics
     {
@@ -107,11 +109,15 @@ namespace lamella::render
     double background() const { return backdrop; }
     /// Multiplier on the light the film reflects (not on the backdrop).
     double exposure() const { return reflection_exposure; }
+    /// Rays per pixel side: N x N rays on a regular grid inside each pixel,
+    /// their light averaged before encoding; 1 = one through the centre.
+    unsigned int anti_aliasing() const { return rays_per_side; }
 
     /// Programmatic setup; throw std::invalid_argument on bad values.
     void set_camera(const Camera &camera);
     void set_background(double linear_grey);
     void set_exposure(double exposure);
+    void set_anti_aliasing(unsigned int rays_per_pixel_side);
     void set_interval(unsigned int steps) { image_interval = steps; }
 
     /// The image of @p mesh with per-vertex film thickness @p thickness [m]
@@ -135,6 +141,7 @@ namespace lamella::render
     Camera       view;
     double       backdrop            = 0.18;
     double       reflection_exposure = 1.0;
+    unsigned int rays_per_side       = 1;
 
     std::unique_ptr<Scene> scene;
     Statistics             stats;
