@@ -59,6 +59,8 @@ add_test(NAME kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_t
 # A checkpoint resumes only its own run: copied ones refused, moved folders continue.
 add_test(NAME resume_identity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_identity_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 add_test(NAME readme_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
+# Movie, diagnostics plot and PLY export read back by ffprobe and Python.
+add_test(NAME media COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/media_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 # A misspelt case name must fail, not pass with nothing run.
 add_test(NAME runner_rejects_unknown_case
@@ -99,7 +101,7 @@ add_test(NAME program_arguments
 # A fresh build directory has no timing history: CTest is told which tests
 # are long (seconds, measured with ctest -j2) so that it starts them first
 # and no long test is left running alone at the end.
-foreach(entry test_motion.catenoid:78 test_motion.oscillation:77 cli:74 kill_resume:47 program_arguments:34 study:38
+foreach(entry test_motion.catenoid:78 test_motion.oscillation:77 cli:74 kill_resume:47 program_arguments:34 study:38 media:24
               test_motion.double_bubble:37 test_motion.volume_and_mass:34 test_foam.continuity:31
               resume_identity:20 test_flow.rest_state:19 interruption:18 test_motion.stability_map:17 full_disk:16
               test_flow.stability:16 test_foam.three_films_equilibrium:15 test_foam.foam_mass:15 test_flow.mass:20)
