@@ -41,7 +41,10 @@ namespace lamella
       {"speed [m/s]", {"max_speed", "max_normal_speed"}, Scale::auto_},
       {"air-volume drift (relative)", {"air_volume_drift"}, Scale::log},
       {"RMS error against the analytic solution [nm]", {"l2_error_nm"}, Scale::log},
-      {"remeshing (totals)", {"remesh_edits_total", "t1_events_total"}, Scale::linear}};
+      {"remeshing (totals)", {"remesh_edits_total", "t1_events_total"}, Scale::linear},
+      {"off Plateau's laws (border edges, junction points)", {"borders_not_three", "junctions_not_four"},
+       Scale::linear},
+      {"vertices held by the clearance (per step)", {"clearance_limited"}, Scale::linear}};
 
     /// The finite values' range of one column, zeros apart.
     struct Range
