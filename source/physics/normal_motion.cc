@@ -392,7 +392,15 @@ namespace lamella
           return;
         correction = volume_correction(state, dt, relax, weight);
         for (unsigned int i = 0; i < n; ++i)
-          move[i] = move_of(i) + correction[i];
+          {
+            move[i] = move_of(i) + correction[i];
+            // A bubble all of whose vertices are held has no one left to
+            // restore its volume (a singular correction).
+            if (!std::isfinite(move[i].norm_square()))
+              throw NumericalBreakdown("clearance: the vertices near vertex " + std::to_string(i) +
+                                       " are all held against other films, so the air volume there "
+                                       "cannot be restored (try a smaller time step, or Clearance = false)");
+          }
       }
   }
 
