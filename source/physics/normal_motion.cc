@@ -57,12 +57,14 @@ namespace lamella
                       "uniform film stays uniform; each component keeps its liquid exactly), not "
                       "stretched. 0: none.");
     prm.declare_entry("Clearance", "true", Patterns::Bool(),
-                      "Step limiting that keeps films apart: a vertex whose step would take it more than a "
-                      "third of its clearance to another film (the least distance from it, its edges and "
-                      "triangles to the other films' nearby) moves only that far, its normal velocity "
-                      "scaled down alike (an inelastic contact), so no two films pass through each other "
-                      "in a step. Costs a box search per step on meshes of several films; none on one "
-                      "film. A film folding onto itself is left to Minimum quality.");
+                      "Step limiting that keeps films apart: a vertex whose move (step and air-volume "
+                      "correction) would be more than a third of its clearance (the gap to a nearby "
+                      "triangle of another film, or of its own film where that folds, that the step's "
+                      "relative moves could close) moves only that far, its normal velocity scaled down "
+                      "alike (an inelastic contact); the air volumes are restored by the other vertices. "
+                      "No two films pass through each other in a step. Costs a swept-box search per step "
+                      "on meshes of several films (doc/motion.md); nothing on one film, whose folds are "
+                      "left to Minimum quality.");
     prm.declare_entry("Minimum quality", "0.05", Patterns::Double(0, 1),
                       "The run stops when a triangle's shape quality (4 sqrt(3) area / sum of squared "
                       "edges, 1 equilateral) falls below this (the 'remesh' stage keeps it above). An input "

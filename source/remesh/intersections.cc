@@ -336,12 +336,7 @@ namespace lamella
   std::vector<double> FilmClearance::clearance(const std::vector<dealii::Tensor<1, 3>> &move)
   {
     std::vector<double> out(mesh.n_vertices(), std::numeric_limits<double>::infinity());
-    using Kernel     = CGAL::Exact_predicates_inexact_constructions_kernel;
-    const auto point = [&](unsigned int v) {
-      const auto &x = mesh.vertices[v];
-      return Kernel::Point_3(x[0], x[1], x[2]);
-    };
-    const auto has = [](const std::array<unsigned int, 3> &t, unsigned int v) {
+    const auto          has = [](const std::array<unsigned int, 3> &t, unsigned int v) {
       return t[0] == v || t[1] == v || t[2] == v;
     };
     for (unsigned int k = 0; k < pairs.size(); ++k)
@@ -351,27 +346,29 @@ namespace lamella
         double      closing = 0;
         for (const unsigned int i : a)
           for (const unsigned int j : b)
-            closing = std::max(closing, (move[i] - move[j]).norm());
+            closing = std::max(closing, (move[i] - move[j]).norm_square());
+        closing = std::sqrt(closing);
         if (!(3 * closing > centre[t].distance(centre[s]) - radius[t] - radius[s]))
           continue;
         if (std::isnan(gap[k]))
           {
             // The least distance between the features they do not share
             // (all of them for disjoint triangles: the triangles' distance).
-            const Kernel::Triangle_3 ta(point(a[0]), point(a[1]), point(a[2])), tb(point(b[0]), point(b[1]), point(b[2]));
-            double                   g = std::numeric_limits<double>::infinity();
+            const Corners       ca = corners(mesh, t), cb = corners(mesh, s);
+            const ExactTriangle ta = exact_triangle(ca), tb = exact_triangle(cb);
+            double              g  = std::numeric_limits<double>::infinity();
             for (unsigned int m = 0; m < 3; ++m)
               {
                 if (!has(b, a[m]))
-                  g = std::min(g, CGAL::squared_distance(point(a[m]), tb));
+                  g = std::min(g, CGAL::squared_distance(ca.p[m], tb));
                 if (!has(a, b[m]))
-                  g = std::min(g, CGAL::squared_distance(point(b[m]), ta));
+                  g = std::min(g, CGAL::squared_distance(cb.p[m], ta));
                 for (unsigned int l = 0; l < 3; ++l)
                   {
                     const unsigned int p = a[m], q = a[(m + 1) % 3], r = b[l], u = b[(l + 1) % 3];
-                    if (p != r && p != u && q != r && q != u)
-                      g = std::min(g, CGAL::squared_distance(Kernel::Segment_3(point(p), point(q)),
-                                                             Kernel::Segment_3(point(r), point(u))));
+                    if (p != r && p != u && q != r && q != u) // disjoint edges
+                      g = std::min(g, CGAL::squared_distance(ExactSegment(ca.p[m], ca.p[(m + 1) % 3]),
+                                                             ExactSegment(cb.p[l], cb.p[(l + 1) % 3])));
                   }
               }
             gap[k] = std::sqrt(g);

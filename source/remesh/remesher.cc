@@ -152,7 +152,6 @@ namespace lamella
     /// of its border vertices) or a Plateau border shorter (an edge between
     /// two junction points): shortest first, joined. A vanished border's
     /// point is recorded in @p vanished.
-
     unsigned int zip_thin_films(LocalMesh &mesh, const RemeshSettings &s, std::vector<VanishedBorder> &vanished)
     {
       std::vector<std::pair<double, std::array<unsigned int, 2>>> chords;
