@@ -80,7 +80,7 @@ lamella_test_program(test_foam junction_constant junction_split junction_blob fo
   fill_from_junction continuity foam_waves foam_solvers)
 lamella_test_program(test_output thickness_rate hdf5_velocity)
 lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble border_normal_space
-  volume_correction_weights weight relaxation_slide collapse_diagnosis mass_round_off auto_solver double_bubble_merge remeshed_equilibria four_bubbles_border_collapse ten_bubbles_clearance)
+  volume_correction_weights weight relaxation_slide collapse_diagnosis mass_round_off auto_solver double_bubble_merge remeshed_equilibria four_bubbles_border_collapse ten_bubbles_clearance ten_bubbles_relax)
 lamella_test_program(test_remesh transfer_sampling liquid_through_edits velocity_transfer t1_pairing ten_bubbles_plateau thickness_adaptivity)
 # The authors' mesh lives beside the checkout (../shared/meshes); where it is
 # missing the case says so and CTest counts it as skipped, not passed.
@@ -112,7 +112,7 @@ foreach(entry test_motion.catenoid:78 test_motion.oscillation:77 cli:74 kill_res
 endforeach()
 
 # The checks the remeshing runs on its result (self-intersections).
-lamella_test_program(test_remesh_checks intersect_sphere intersect_two_spheres intersect_fold intersect_foam clearance_exact)
+lamella_test_program(test_remesh_checks intersect_sphere intersect_two_spheres intersect_fold intersect_foam clearance_exact plateau_angles_exact)
 
 # (The debug twin and the replays built on it run under the sanitizers.)
 lamella_sanitizer_environment(${debug_cases} program_arguments)

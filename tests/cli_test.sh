@@ -191,7 +191,7 @@ grep -q 'Name="velocity_x"' "$work/run/capillary_waves_square_00000.vtu" && pass
 n_png=$(ls "$work/run/capillary_waves_square_images/"*.png 2> /dev/null | wc -l)
 [ "$n_png" -eq 2 ] && pass "images every 20 steps and the last: $n_png PNGs" || fail "expected 2 PNGs, found $n_png"
 grep -q '"thickness waves"' "$work/run/summary.json" && pass "summary.json: stage timing" || fail "summary timing"
-[ "$(head -1 "$work/run/diagnostics.csv")" = "step,time,mass_kg,relative_mass_drift,min_thickness_nm,max_thickness_nm,wave_energy,max_speed,l2_error_nm,solver_iterations,solver_residual,mass_fixup,air_volume_drift,max_normal_speed,remesh_edits_total,t1_events_total,borders_not_three,junctions_not_four,clearance_limited" ] \
+[ "$(head -1 "$work/run/diagnostics.csv")" = "step,time,mass_kg,relative_mass_drift,min_thickness_nm,max_thickness_nm,wave_energy,max_speed,l2_error_nm,solver_iterations,solver_residual,mass_fixup,air_volume_drift,max_normal_speed,remesh_edits_total,t1_events_total,borders_not_three,junctions_not_four,clearance_limited,slivers_held" ] \
   && pass "diagnostics.csv header" || fail "diagnostics.csv header"
 
 expect_error "explicit dt above the stability limit" 1 "exceeds the stability limit" \

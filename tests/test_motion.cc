@@ -14,6 +14,7 @@
 #include <lamella/fem/linear_solver.h>
 #include <lamella/mesh/generators.h>
 #include <lamella/mesh/junction_graph.h>
+#include <lamella/mesh/plateau_angles.h>
 #include <lamella/physics/normal_motion.h>
 #include <lamella/physics/surface_motion.h>
 
@@ -923,7 +924,8 @@ namespace
   /// stops the run). With it the surface never intersects (checked after
   /// every step, exact predicates), vertices are held where films come
   /// near, and the air volumes stay exact although the held vertices take
-  /// no part in their correction.
+  /// no part in their correction. 30 steps, with the slivers held (at
+  /// step 13 a triangle falls below the 0.005 asked here otherwise).
   void ten_bubbles_clearance()
   {
     const std::string obj = shared_mesh("10bubbles.obj"), labels = shared_mesh("10bubbles_flabel.txt");
@@ -932,7 +934,7 @@ namespace
     Simulation   sim(source_dir + "/benchmarks/ten_bubbles.prm",
                      quiet({"Mesh/File/File name=" + obj, "Mesh/File/Face labels=" + labels,
                             "Simulation/Stages=remesh, normal motion", "Normal motion/Minimum quality=0.005",
-                            "Simulation/End time=0.015"}));
+                            "Normal motion/Hold slivers=true", "Simulation/End time=0.03"}));
     unsigned int crossing_steps = 0, held = 0;
     double       drift          = 0;
     sim.observe_steps([&](const FilmState &state) {
@@ -953,11 +955,75 @@ namespace
         stopped = e.what();
       }
     std::cout << "  steps " << sim.state().step << ", vertex steps held " << held << "\n";
-    check("10bubbles moving: 15 steps without a stop", stopped.empty() && sim.state().step == 15,
+    check("10bubbles moving: 30 steps without a stop", stopped.empty() && sim.state().step == 30,
           stopped.empty() ? std::to_string(sim.state().step) + " steps" : stopped);
     check("10bubbles moving: no step leaves intersecting films", crossing_steps == 0, crossing_steps, "0");
     check("10bubbles moving: vertices held by the clearance", held > 0, held, "> 0");
     check("10bubbles moving: air volumes with held vertices", drift < 1e-10, drift, "< 1e-10");
+  }
+
+  /// prm/ten_bubbles_relax.prm, 60 ms: the gmsh cluster, whose borders are
+  /// far shorter than its mesh and whose junction points crowd, relaxes
+  /// under surface tension with remeshing and T1 (zips, pinched channels,
+  /// pops): it runs on (before the T1 of corners and channels it stopped
+  /// on mesh quality at step 5), keeps Plateau's counts, its air volumes
+  /// and liquid, intersects nowhere, and moves towards 120 degrees.
+  void ten_bubbles_relax()
+  {
+    Simulation sim(source_dir + "/prm/ten_bubbles_relax.prm",
+                   quiet({"Simulation/End time=0.06", "Images/Interval=0", "Output/Interval=0"}));
+    const auto   start = plateau_angles(sim.state().mesh);
+    unsigned int t1 = 0, held = 0;
+    double       drift = 0;
+    sim.observe_steps([&](const FilmState &state) {
+      t1 += state.report.t1_events;
+      held += state.report.slivers_held;
+      const auto volume = region_volumes(state.mesh);
+      for (unsigned int r = 1; r < volume.size() && r < state.air_volume_target.size(); ++r)
+        if (state.air_volume_target[r] > 0)
+          drift = std::max(drift, std::abs(volume[r] / state.air_volume_target[r] - 1));
+    });
+    std::string stopped;
+    RunSummary  summary;
+    try
+      {
+        summary = sim.run();
+      }
+    catch (const std::exception &e)
+      {
+        stopped = e.what();
+      }
+    const auto          end    = plateau_angles(sim.state().mesh);
+    const PlateauCounts counts = count_plateau(sim.state().mesh);
+    const double mean_start = PlateauAngles::mean_deviation(start.film_angles, film_angle_ideal),
+                 mean_end   = PlateauAngles::mean_deviation(end.film_angles, film_angle_ideal);
+    std::cout << "  steps " << sim.state().step << ", T1 events " << t1 << ", vertex steps held at slivers " << held
+              << "; films off 120 deg by " << mean_start << " -> " << mean_end << " deg on average (worst "
+              << PlateauAngles::worst_deviation(end.film_angles, film_angle_ideal) << "), borders off 109.47 deg by "
+              << PlateauAngles::mean_deviation(start.border_angles, border_angle_ideal) << " -> "
+              << PlateauAngles::mean_deviation(end.border_angles, border_angle_ideal) << "\n";
+    {
+      // Both histograms' samples for doc/remeshing.md.
+      std::ofstream out(results_file("ten_bubbles_relax_angles.csv"));
+      out << "stage,film_angle_deg\n";
+      for (const double a : start.film_angles)
+        out << "0," << a << "\n";
+      for (const double a : end.film_angles)
+        out << "1," << a << "\n";
+    }
+    check("ten bubbles relaxing: 60 steps without a stop", stopped.empty() && sim.state().step == 60,
+          stopped.empty() ? std::to_string(sim.state().step) + " steps" : stopped);
+    check("ten bubbles relaxing: T1 events on the way", t1 >= 10, t1, ">= 10");
+    check("ten bubbles relaxing: three films on every border, four borders at every junction",
+          counts.borders_other == 0 && counts.junctions_other == 0,
+          std::to_string(counts.borders_other) + " borders, " + std::to_string(counts.junctions_other) + " junctions off");
+    check("ten bubbles relaxing: air volumes", drift < 1e-10, drift, "< 1e-10");
+    check("ten bubbles relaxing: liquid per component", summary.final.mass_drift < 1e-13, summary.final.mass_drift,
+          "< 1e-13");
+    check("ten bubbles relaxing: no intersecting films", intersecting_triangles(sim.state().mesh).empty(),
+          intersecting_triangles(sim.state().mesh).size(), "0");
+    check("ten bubbles relaxing: films nearer 120 degrees (mean deviation down by a third)",
+          mean_end < 2. / 3 * mean_start, mean_end, "< 2/3 of " + std::to_string(mean_start));
   }
 
   /// A vertex on a Plateau border moves in the plane normal to the border
@@ -1432,5 +1498,6 @@ int main(int argc, char **argv)
                                 {"double_bubble_merge", double_bubble_merge},
                                 {"remeshed_equilibria", remeshed_equilibria},
                                 {"four_bubbles_border_collapse", four_bubbles_border_collapse},
-                                {"ten_bubbles_clearance", ten_bubbles_clearance}});
+                                {"ten_bubbles_clearance", ten_bubbles_clearance},
+                                {"ten_bubbles_relax", ten_bubbles_relax}});
 }

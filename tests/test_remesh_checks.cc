@@ -6,6 +6,7 @@
 // valid edge, a near miss 1e-12 apart, coplanar overlap).
 
 #include <lamella/mesh/generators.h>
+#include <lamella/mesh/plateau_angles.h>
 #include <lamella/mesh/readers.h>
 #include <lamella/remesh/intersections.h>
 
@@ -292,6 +293,78 @@ namespace
     const auto layered = clearance(scene(1, true), g, 0);
     check("clearance, two parallel pieces of one film: none (no fold)", std::isinf(layered[3]), layered[3], "inf");
   }
+
+  /// Plateau's angles measured at a cone of six flat films from a point O
+  /// to the edges of a tetrahedron about it (four borders O V_i, three films
+  /// on each): 120 and 109.47 degrees exactly for the regular one; with V_1
+  /// moved, each film angle against the spherical law of cosines of the
+  /// trihedral at O (the dihedral at O V_i between the films to V_j and V_k
+  /// is arccos((cos a - cos b cos c) / (sin b sin c)), a = angle V_j O V_k,
+  /// b, c = angles V_i O V_j, V_i O V_k), each border angle against V_i O V_j.
+  void plateau_angles_exact()
+  {
+    const auto cone = [](const std::array<dealii::Point<3>, 4> &corner) {
+      SurfaceMesh mesh;
+      mesh.vertices.push_back(dealii::Point<3>());
+      for (const auto &p : corner)
+        mesh.vertices.push_back(p);
+      for (unsigned int i = 1; i <= 4; ++i)
+        for (unsigned int j = i + 1; j <= 4; ++j)
+          mesh.triangles.push_back({{0, i, j}});
+      return mesh;
+    };
+    std::array<dealii::Point<3>, 4> corner = {
+      {dealii::Point<3>(1, 1, 1), dealii::Point<3>(1, -1, -1), dealii::Point<3>(-1, 1, -1), dealii::Point<3>(-1, -1, 1)}};
+    const auto regular = plateau_angles(cone(corner));
+    check("Plateau angles, regular tetrahedral cone: 4 x 3 film angles", regular.film_angles.size() == 12,
+          regular.film_angles.size(), "12");
+    check("Plateau angles, regular cone: 6 border angles", regular.border_angles.size() == 6,
+          regular.border_angles.size(), "6");
+    const double film_error   = PlateauAngles::worst_deviation(regular.film_angles, film_angle_ideal),
+                 border_error = PlateauAngles::worst_deviation(regular.border_angles, border_angle_ideal);
+    check("Plateau angles, regular cone: 120 degrees between films", film_error < 1e-10, film_error, "< 1e-10 deg");
+    check("Plateau angles, regular cone: 109.47 degrees between borders", border_error < 1e-10, border_error,
+          "< 1e-10 deg");
+
+    corner[0] = dealii::Point<3>(1.3, 0.4, 0.9);
+    const auto moved = plateau_angles(cone(corner));
+    const auto angle = [&](unsigned int i, unsigned int j) {
+      const auto u = corner[i], v = corner[j];
+      return std::acos(u * v / (u.norm() * v.norm()));
+    };
+    std::vector<double> expected_film, expected_border;
+    for (unsigned int i = 0; i < 4; ++i)
+      {
+        std::vector<unsigned int> other;
+        for (unsigned int j = 0; j < 4; ++j)
+          if (j != i)
+            other.push_back(j);
+        for (unsigned int k = 0; k < 3; ++k)
+          {
+            const unsigned int j = other[k], l = other[(k + 1) % 3];
+            const double a = angle(j, l), b = angle(i, j), c = angle(i, l);
+            expected_film.push_back(std::acos((std::cos(a) - std::cos(b) * std::cos(c)) / (std::sin(b) * std::sin(c))) *
+                                    180 / M_PI);
+          }
+        for (unsigned int j = i + 1; j < 4; ++j)
+          expected_border.push_back(angle(i, j) * 180 / M_PI);
+      }
+    auto measured_film = moved.film_angles, measured_border = moved.border_angles;
+    for (auto *v : {&expected_film, &expected_border, &measured_film, &measured_border})
+      std::sort(v->begin(), v->end());
+    double film_diff = 0, border_diff = 0;
+    for (unsigned int k = 0; k < 12; ++k)
+      film_diff = std::max(film_diff, std::abs(measured_film[k] - expected_film[k]));
+    for (unsigned int k = 0; k < 6; ++k)
+      border_diff = std::max(border_diff, std::abs(measured_border[k] - expected_border[k]));
+    std::cout << "  moved cone: film angles " << measured_film.front() << " .. " << measured_film.back()
+              << " deg, mean deviation " << PlateauAngles::mean_deviation(measured_film, film_angle_ideal) << "\n";
+    check("Plateau angles, moved cone: film angles as the trihedral's dihedrals", film_diff < 1e-9, film_diff,
+          "< 1e-9 deg");
+    check("Plateau angles, moved cone: border angles", border_diff < 1e-9, border_diff, "< 1e-9 deg");
+    check("Plateau angles, moved cone: off 120 degrees", PlateauAngles::mean_deviation(measured_film, film_angle_ideal) > 1,
+          PlateauAngles::mean_deviation(measured_film, film_angle_ideal), "> 1 deg");
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -301,5 +374,6 @@ int main(int argc, char **argv)
                     {"intersect_two_spheres", intersect_two_spheres},
                     {"intersect_fold", intersect_fold},
                     {"intersect_foam", intersect_foam},
-                    {"clearance_exact", clearance_exact}});
+                    {"clearance_exact", clearance_exact},
+                    {"plateau_angles_exact", plateau_angles_exact}});
 }

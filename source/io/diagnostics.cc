@@ -72,6 +72,7 @@ namespace lamella
     row.remesh_edits      = state.report.remesh_edits_total;
     row.t1_events         = state.report.t1_events_total;
     row.clearance_limited = state.report.clearance_limited;
+    row.slivers_held      = state.report.slivers_held;
     if (state.mesh.labelled())
       {
         if (counted_topology != state.topology_version)
@@ -109,7 +110,7 @@ namespace lamella
                              "max_thickness_nm,wave_energy,max_speed,l2_error_nm,"
                              "solver_iterations,solver_residual,mass_fixup,air_volume_drift,"
                              "max_normal_speed,remesh_edits_total,t1_events_total,borders_not_three,junctions_not_four,"
-                             "clearance_limited\n";
+                             "clearance_limited,slivers_held\n";
   }
 
   void Diagnostics::open_csv(const std::string &file_name)
@@ -177,7 +178,7 @@ namespace lamella
       row << r.l2_error_nm;
     row << ',' << r.solver_iterations << ',' << r.solver_residual << ',' << r.mass_fixup << ','
         << r.volume_drift << ',' << r.max_normal_speed << ',' << r.remesh_edits << ',' << r.t1_events << ','
-        << r.borders_not_three << ',' << r.junctions_not_four << ',' << r.clearance_limited << '\n';
+        << r.borders_not_three << ',' << r.junctions_not_four << ',' << r.clearance_limited << ',' << r.slivers_held << '\n';
     // Flushed: a killed run keeps every row it made.
     const std::string line = row.str();
     errno                  = 0;

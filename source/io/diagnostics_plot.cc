@@ -44,7 +44,7 @@ namespace lamella
       {"remeshing (totals)", {"remesh_edits_total", "t1_events_total"}, Scale::linear},
       {"off Plateau's laws (border edges, junction points)", {"borders_not_three", "junctions_not_four"},
        Scale::linear},
-      {"vertices held by the clearance (per step)", {"clearance_limited"}, Scale::linear}};
+      {"vertices held (per step): clearance, slivers", {"clearance_limited", "slivers_held"}, Scale::linear}};
 
     /// The finite values' range of one column, zeros apart.
     struct Range

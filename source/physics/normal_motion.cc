@@ -65,6 +65,14 @@ namespace lamella
                       "No two films pass through each other in a step. Costs a swept-box search per step "
                       "on meshes of several films (doc/motion.md); nothing on one film, whose folds are "
                       "left to Minimum quality.");
+    prm.declare_entry("Hold slivers", "false", Patterns::Bool(),
+                      "A vertex whose step would squeeze one of its triangles below twice the Minimum "
+                      "quality (and worse than it was) is held for the step (no move, its normal velocity "
+                      "0, the air volumes restored by the others): where the 'remesh' stage cannot mend a "
+                      "sliver (a junction of an unstable shape), it waits for the films about it instead of "
+                      "stopping the run. This changes the motion there, so it is off unless a scene asks: "
+                      "without it such a run stops with the quality diagnosis. Counted per step in "
+                      "diagnostics.csv (slivers_held).");
     prm.declare_entry("Minimum quality", "0.05", Patterns::Double(0, 1),
                       "The run stops when a triangle's shape quality (4 sqrt(3) area / sum of squared "
                       "edges, 1 equilateral) falls below this (the 'remesh' stage keeps it above). An input "
@@ -87,6 +95,7 @@ namespace lamella
     relaxation         = prm.get_double("Tangential relaxation");
     minimum_quality    = prm.get_double("Minimum quality");
     keep_clearance     = prm.get_bool("Clearance");
+    keep_shape         = prm.get_bool("Hold slivers");
     // What initialize() checks against the mesh and dt, blamed on its line.
     for (const char *entry : {"Bubble volumes", "Volume change time", "Minimum quality"})
       origin[entry] = prm.describe(entry);
@@ -406,6 +415,45 @@ namespace lamella
       }
   }
 
+  void NormalMotion::hold_slivers(FilmState &state, double dt, std::vector<Tangent> &relax,
+                                  std::vector<double> &weight, std::vector<Tangent> &correction)
+  {
+    const SurfaceMesh &mesh  = state.mesh;
+    const double       guard = 2 * minimum_quality;
+    const auto         at    = [&](unsigned int i) {
+      return mesh.vertices[i] + dt * state.normal_velocity[i] + (relax.empty() ? Tangent() : relax[i]) + correction[i];
+    };
+    for (unsigned int round = 0; round < 5; ++round)
+      {
+        bool held = false;
+        for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+          {
+            const auto  &v = mesh.triangles[t];
+            const double q = shape_quality(at(v[0]), at(v[1]), at(v[2]));
+            if (!(q < guard && q < triangle_quality(mesh, t)))
+              continue;
+            for (const unsigned int i : v)
+              if (weight[i] > 0 || state.normal_velocity[i].norm_square() > 0)
+                {
+                  state.normal_velocity[i] = Tangent();
+                  if (!relax.empty())
+                    relax[i] = Tangent();
+                  weight[i] = 0;
+                  held      = true;
+                  ++state.report.slivers_held;
+                }
+          }
+        if (!held)
+          return;
+        correction = volume_correction(state, dt, relax, weight);
+        for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
+          if (!std::isfinite(correction[i].norm_square()))
+            throw NumericalBreakdown("hold slivers: the vertices near vertex " + std::to_string(i) +
+                                     " are all held, so the air volume there cannot be restored (try "
+                                     "Hold slivers = false, or the 'remesh' stage)");
+      }
+  }
+
   void NormalMotion::advance(FilmState &state, double dt)
   {
     PartClock  clock(seconds);
@@ -434,6 +482,10 @@ namespace lamella
     std::vector<double>  weight     = inverse_mass;
     std::vector<Tangent> correction = volume_correction(state, dt, relax, weight);
     lap("air volume");
+    // Slivers first: the clearance then checks the moves as they are.
+    if (keep_shape)
+      hold_slivers(state, dt, relax, weight, correction);
+    lap("slivers");
     if (keep_clearance)
       hold_to_clearance(state, dt, relax, weight, correction);
     lap("clearance");

@@ -343,12 +343,16 @@ namespace lamella
     return msg.str();
   }
 
+  double shape_quality(const dealii::Point<3> &a, const dealii::Point<3> &b, const dealii::Point<3> &c)
+  {
+    const Tangent u = b - a, v = c - b, w = a - c;
+    const double  sum = u.norm_square() + v.norm_square() + w.norm_square();
+    return sum > 0 ? 2 * std::sqrt(3.) * dealii::cross_product_3d(u, -w).norm() / sum : 0;
+  }
+
   double triangle_quality(const SurfaceMesh &mesh, unsigned int t)
   {
-    const auto   &v = mesh.triangles[t];
-    const auto   &x = mesh.vertices;
-    const Tangent a = x[v[1]] - x[v[0]], b = x[v[2]] - x[v[1]], c = x[v[0]] - x[v[2]];
-    const double  twice_area = dealii::cross_product_3d(a, -c).norm();
-    return 2 * std::sqrt(3.) * twice_area / (a.norm_square() + b.norm_square() + c.norm_square());
+    const auto &v = mesh.triangles[t];
+    return shape_quality(mesh.vertices[v[0]], mesh.vertices[v[1]], mesh.vertices[v[2]]);
   }
 } // namespace lamella

@@ -1,22 +1,17 @@
 #include <deal.II/base/exceptions.h>
 
+#include <lamella/physics/surface_motion.h>
 #include <lamella/remesh/intersections.h>
 #include <lamella/remesh/local_mesh.h>
 
 #include <algorithm>
+#include <set>
 #include <cmath>
 #include <map>
 #include <tuple>
 
 namespace lamella
 {
-  double shape_quality(const dealii::Point<3> &a, const dealii::Point<3> &b, const dealii::Point<3> &c)
-  {
-    const Tangent u = b - a, v = c - b, w = a - c;
-    const double  sum = u.norm_square() + v.norm_square() + w.norm_square();
-    return sum > 0 ? 2 * std::sqrt(3.) * dealii::cross_product_3d(u, -w).norm() / sum : 0;
-  }
-
   LocalMesh::LocalMesh(const FilmState &state)
     : triangles(state.mesh.triangles)
     , x(state.mesh.vertices)
@@ -461,6 +456,14 @@ namespace lamella
     return m;
   }
 
+  bool LocalMesh::film_corner_on(unsigned int a, unsigned int b) const
+  {
+    for (const unsigned int t : edge_triangles(a, b))
+      if (const unsigned int c = third(t, a, b); edge_triangles(a, c).size() != 2 && edge_triangles(b, c).size() != 2)
+        return true;
+    return false;
+  }
+
   bool LocalMesh::can_collapse(unsigned int a, unsigned int b, const dealii::Point<3> &p, double min_quality,
                                double max_length, bool zip) const
   {
@@ -477,7 +480,8 @@ namespace lamella
         // Across a film (two of its border vertices), or along a Plateau
         // border between two junction points (a border that vanishes).
         const bool across = on_edge.size() == 2 && kind[a] != film && kind[b] != film;
-        const bool along  = on_edge.size() >= 3 && kind[a] == junction && kind[b] == junction;
+        const bool along  = on_edge.size() >= 3 && kind[a] != film && kind[b] != film &&
+                           ((kind[a] == junction && kind[b] == junction) || film_corner_on(a, b));
         if (!(across || along) || kind[a] == wire || kind[b] == wire)
           return false;
       }
@@ -496,18 +500,16 @@ namespace lamella
     // Link condition: the vertices joined to both a and b are exactly the
     // third vertices of the triangles on the edge (else the collapse pinches
     // the surface or merges two films).
-    std::vector<unsigned int> third;
+    std::vector<unsigned int> apex;
     for (const unsigned int t : on_edge)
-      for (const unsigned int v : triangles[t])
-        if (v != a && v != b)
-          third.push_back(v);
-    std::sort(third.begin(), third.end());
-    if (std::adjacent_find(third.begin(), third.end()) != third.end())
+      apex.push_back(third(t, a, b));
+    std::sort(apex.begin(), apex.end());
+    if (std::adjacent_find(apex.begin(), apex.end()) != apex.end())
       return false;
     const auto na = neighbours(a), nb = neighbours(b);
     std::vector<unsigned int> common;
     std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
-    if (common != third)
+    if (common != apex)
       return false;
     // A triangle on the edge whose other two edges are both Plateau borders
     // (or wires) is a whole film corner: removing it would end a film
@@ -516,10 +518,7 @@ namespace lamella
       {
         if (zip)
           break;
-        unsigned int c = a;
-        for (const unsigned int v : triangles[t])
-          if (v != a && v != b)
-            c = v;
+        const unsigned int c = third(t, a, b);
         if (edge_triangles(a, c).size() != 2 && edge_triangles(b, c).size() != 2)
           return false;
       }
@@ -643,6 +642,129 @@ namespace lamella
       vertex_fields[f][b] = fields_b[f];
     if (!normal_velocity.empty())
       normal_velocity[b] = v_b;
+    return false;
+  }
+
+  bool LocalMesh::pinch(unsigned int a, unsigned int b, unsigned int c)
+  {
+    // a, b, c: border vertices joined pairwise by film edges of three
+    // films that all bound one region R (R's cross-section there), not a
+    // triangle of the mesh. Each chord has exactly its film's two
+    // triangles; the six are R's corner about the three chords.
+    const std::array<unsigned int, 3> corner{{a, b, c}};
+    std::vector<unsigned int>         removed;
+    std::set<int>                     shared;
+    for (unsigned int k = 0; k < 3; ++k)
+      {
+        const unsigned int p = corner[k], q = corner[(k + 1) % 3];
+        if (kind[p] != border)
+          return false;
+        const auto on = edge_triangles(p, q);
+        if (on.size() != 2 || regions[on[0]] != regions[on[1]])
+          return false;
+        std::set<int> film(regions[on[0]].begin(), regions[on[0]].end());
+        if (k == 0)
+          shared = film;
+        else
+          {
+            std::set<int> both;
+            std::set_intersection(shared.begin(), shared.end(), film.begin(), film.end(),
+                                  std::inserter(both, both.begin()));
+            shared = both;
+          }
+        for (const unsigned int t : on)
+          {
+            if (third(t, p, q) == corner[(k + 2) % 3])
+              return false;
+            removed.push_back(t);
+          }
+      }
+    std::sort(removed.begin(), removed.end());
+    if (shared.size() != 1 || std::adjacent_find(removed.begin(), removed.end()) != removed.end())
+      return false;
+    // What stays, re-pointed to b at the middle of the three: no fold, no
+    // duplicate.
+    const dealii::Point<3> p((x[a] + x[b] + x[c]) / 3.);
+    std::vector<unsigned int> moved;
+    for (const unsigned int v : corner)
+      for (const unsigned int t : star[v])
+        if (!std::binary_search(removed.begin(), removed.end(), t) && std::find(moved.begin(), moved.end(), t) == moved.end())
+          moved.push_back(t);
+    std::vector<std::array<unsigned int, 3>> made;
+    for (const unsigned int t : moved)
+      {
+        auto ids = triangles[t];
+        std::array<dealii::Point<3>, 3> after;
+        for (unsigned int k = 0; k < 3; ++k)
+          {
+            if (ids[k] == a || ids[k] == c)
+              ids[k] = b;
+            after[k] = ids[k] == b ? p : x[ids[k]];
+          }
+        if (std::count(ids.begin(), ids.end(), b) != 1)
+          return false;
+        const Tangent n_after = dealii::cross_product_3d(after[1] - after[0], after[2] - after[0]);
+        if (!(n_after * normal(t) > 0.5 * n_after.norm()))
+          return false;
+        std::sort(ids.begin(), ids.end());
+        made.push_back(ids);
+      }
+    std::sort(made.begin(), made.end());
+    if (std::adjacent_find(made.begin(), made.end()) != made.end())
+      return false;
+
+    // What an undo needs.
+    const std::array<dealii::Point<3>, 3> x_before{{x[a], x[b], x[c]}};
+    std::vector<std::array<unsigned int, 3>> before;
+    for (const unsigned int t : moved)
+      before.push_back(triangles[t]);
+    std::vector<double> fields_b;
+    for (auto &field : vertex_fields)
+      {
+        fields_b.push_back(field[b]);
+        field[b] = (field[a] + field[b] + field[c]) / 3;
+      }
+    const Tangent v_b = normal_velocity.empty() ? Tangent() : normal_velocity[b];
+    if (!normal_velocity.empty())
+      normal_velocity[b] = (normal_velocity[a] + normal_velocity[b] + normal_velocity[c]) / 3;
+    x[b] = p;
+    for (const unsigned int t : removed)
+      remove_triangle(t);
+    for (const unsigned int t : moved)
+      {
+        auto v = triangles[t];
+        std::replace(v.begin(), v.end(), a, b);
+        std::replace(v.begin(), v.end(), c, b);
+        set_triangle(t, v);
+      }
+    this->moved(b);
+    classify_vertex(b);
+    for (const unsigned int w : neighbours(b))
+      classify_vertex(w);
+    if (star_agrees(b) && star_clear(b))
+      return true;
+    // The films about the point no longer agree on their regions: undone.
+    for (unsigned int i = 0; i < moved.size(); ++i)
+      set_triangle(moved[i], before[i]);
+    for (const unsigned int t : removed)
+      {
+        triangle_alive[t] = 1;
+        for (const unsigned int i : triangles[t])
+          star[i].push_back(t);
+      }
+    for (unsigned int k = 0; k < 3; ++k)
+      x[corner[k]] = x_before[k];
+    for (unsigned int f = 0; f < vertex_fields.size(); ++f)
+      vertex_fields[f][b] = fields_b[f];
+    if (!normal_velocity.empty())
+      normal_velocity[b] = v_b;
+    for (const unsigned int v : corner)
+      {
+        this->moved(v);
+        classify_vertex(v);
+        for (const unsigned int w : neighbours(v))
+          classify_vertex(w);
+      }
     return false;
   }
 

@@ -148,6 +148,25 @@ namespace lamella
       return out;
     }
 
+    /// A chord (a, b) across a film, shorter than the T1 length, that
+    /// cannot zip because a third border vertex c is joined to both across
+    /// two more films: the three films enclose a channel of one region
+    /// (air squeezed out between bubbles, or a bubble's corner) whose
+    /// width there is the chord: the channel is pinched shut.
+    bool pinch_corner(LocalMesh &mesh, unsigned int a, unsigned int b)
+    {
+      if (mesh.kind[a] != LocalMesh::border || mesh.kind[b] != LocalMesh::border ||
+          mesh.edge_triangles(a, b).size() != 2)
+        return false;
+      const auto na = mesh.neighbours(a), nb = mesh.neighbours(b);
+      std::vector<unsigned int> common;
+      std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
+      for (const unsigned int c : common)
+        if (mesh.kind[c] == LocalMesh::border && mesh.pinch(a, b, c))
+          return true;
+      return false;
+    }
+
     /// T1 where a film is thinner than t1_length (its chords between two
     /// of its border vertices) or a Plateau border shorter (an edge between
     /// two junction points): shortest first, joined. A vanished border's
@@ -180,7 +199,7 @@ namespace lamella
                     if (!on_edge.count(r))
                       apart.insert(r);
               }
-            if (!mesh.zip(e[0], e[1], 0, s.split_above * s.target_length))
+            if (!mesh.zip(e[0], e[1], 0, s.split_above * s.target_length) && !pinch_corner(mesh, e[0], e[1]))
               continue;
             ++zips;
             if (apart.size() == 2)
@@ -278,6 +297,22 @@ namespace lamella
                 }
             }
           vanished = std::move(kept);
+        }
+      // A T1 leaves the triangles it stretched or squeezed about the new
+      // film; the mesh is mended there before anything moves it, by
+      // collapses that leave no triangle below 0.4 where it was worse
+      // (looser ones here let the motion fold 10bubbles.obj's films over
+      // at step 4; none left the gmsh cluster stopping at step 5).
+      if (report.pops + report.zips > 0)
+        {
+          RemeshSettings mend   = settings;
+          mend.collapse_quality = std::max(settings.collapse_quality, 0.4);
+          for (unsigned int pass = 0; pass < settings.passes; ++pass)
+            {
+              report.splits += split_long_edges(mesh, mend);
+              report.collapses += collapse_short_edges(mesh, mend);
+              report.flips += flip_edges(mesh, mend);
+            }
         }
       report.seconds_edit = since(start);
       // Without edits the mesh only slides (below): no rebuild, no change of

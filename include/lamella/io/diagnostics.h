@@ -41,6 +41,8 @@ namespace lamella
     unsigned int borders_not_three = 0, junctions_not_four = 0;
     /// Vertices whose step the clearance to another film cut short, in this step.
     unsigned int clearance_limited = 0;
+    /// Vertices held where their move would squeeze a sliver, in this step.
+    unsigned int slivers_held = 0;
   };
 
   /// Film mass per connected component (the quantity the physics must

@@ -38,6 +38,9 @@ namespace lamella
     unsigned int t1_events_total    = 0;
     /// Vertices whose step the normal motion's clearance cut short.
     unsigned int clearance_limited  = 0;
+    /// Vertices held where their move would squeeze a triangle (Normal
+    /// motion/Hold slivers).
+    unsigned int slivers_held       = 0;
 
     void add_solve(unsigned int iterations, double relative_residual)
     {

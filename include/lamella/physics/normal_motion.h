@@ -69,10 +69,17 @@ namespace lamella
     void hold_to_clearance(FilmState &state, double dt, std::vector<Tangent> &relax, std::vector<double> &weight,
                            std::vector<Tangent> &correction);
 
+    /// Holds (no step, weight 0, correction made again) the vertices of
+    /// every triangle that the move would squeeze below twice the Minimum
+    /// quality (and worse than it is): a sliver the remesh could not mend
+    /// stays as it is until the films about it have moved on.
+    void hold_slivers(FilmState &state, double dt, std::vector<Tangent> &relax, std::vector<double> &weight,
+                      std::vector<Tangent> &correction);
+
     std::map<std::string, double>  seconds;
     std::string                    integrator = "semi-implicit";
     double                         damping = 0, volume_change_time = 1, relaxation = 0, minimum_quality = 0.05;
-    bool                           check_stability = true, weight = true, keep_clearance = true;
+    bool                           check_stability = true, weight = true, keep_clearance = true, keep_shape = false;
     std::map<int, double>          requested_volume;
     /// Parameters::describe() of the entries initialize() checks.
     std::map<std::string, std::string> origin;

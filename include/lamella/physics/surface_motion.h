@@ -85,4 +85,6 @@ namespace lamella
   /// Shape quality of triangle t: 4 sqrt(3) |T| / sum of squared edges, 1
   /// for an equilateral triangle, 0 for a degenerate one.
   double triangle_quality(const SurfaceMesh &mesh, unsigned int t);
+  /// The same of the triangle with corners a, b, c (0 where all coincide).
+  double shape_quality(const dealii::Point<3> &a, const dealii::Point<3> &b, const dealii::Point<3> &c);
 } // namespace lamella

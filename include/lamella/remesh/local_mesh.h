@@ -83,6 +83,12 @@ namespace lamella
     /// one edge of four films, which pop_four_film_edges() then resolves),
     /// or the two junction points of a Plateau border that vanishes.
     bool zip(unsigned int a, unsigned int b, double min_quality, double max_length);
+    /// T1 where a region's corner vanishes: border vertices a, b, c joined
+    /// pairwise by film edges of three films about one region (its
+    /// cross-section, narrower than the T1 length) meet at their middle;
+    /// the six triangles on the chords go, and the three borders become
+    /// one. False (nothing changed) where the films would not agree.
+    bool pinch(unsigned int a, unsigned int b, unsigned int c);
     /// Flips a film edge (two triangles of one film) if that raises the
     /// worse triangle's quality and the film is flat there within
     /// @p min_normal_dot (cosine of the dihedral angle).
@@ -139,6 +145,9 @@ namespace lamella
     /// circle through a, b and the wire's next vertex (the edge's middle on
     /// a straight wire).
     dealii::Point<3> wire_middle(unsigned int a, unsigned int b) const;
+    /// A triangle on edge (a, b) whose other two edges are Plateau borders
+    /// or wires: a film's corner (a film of one triangle where all three are).
+    bool film_corner_on(unsigned int a, unsigned int b) const;
     bool can_collapse(unsigned int a, unsigned int b, const dealii::Point<3> &p, double min_quality,
                       double max_length, bool zip) const;
     /// Removes a into b (at their middle if @p middle), if can_collapse().
@@ -159,6 +168,4 @@ namespace lamella
     std::vector<std::vector<unsigned int>>   star; ///< live triangles per vertex
   };
 
-  /// Shape quality 4 sqrt(3) |T| / sum of squared edges of a triangle.
-  double shape_quality(const dealii::Point<3> &a, const dealii::Point<3> &b, const dealii::Point<3> &c);
 } // namespace lamella
