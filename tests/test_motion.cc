@@ -973,6 +973,12 @@ namespace
     Simulation sim(source_dir + "/prm/ten_bubbles_relax.prm",
                    quiet({"Simulation/End time=0.06", "Images/Interval=0", "Output/Interval=0"}));
     const auto   start = plateau_angles(sim.state().mesh);
+    // The gmsh mesh as generated (sim's has had the input remesh).
+    const SurfaceMesh input =
+      Simulation(source_dir + "/prm/ten_bubbles_relax.prm",
+                 quiet({"Remeshing/Improve input mesh=false", "Images/Interval=0", "Output/Interval=0"}))
+        .state()
+        .mesh;
     unsigned int t1 = 0, held = 0;
     double       drift = 0;
     sim.observe_steps([&](const FilmState &state) {
@@ -1003,13 +1009,27 @@ namespace
               << PlateauAngles::mean_deviation(start.border_angles, border_angle_ideal) << " -> "
               << PlateauAngles::mean_deviation(end.border_angles, border_angle_ideal) << "\n";
     {
-      // Both histograms' samples for doc/remeshing.md.
-      std::ofstream out(results_file("ten_bubbles_relax_angles.csv"));
-      out << "stage,film_angle_deg\n";
+      // Histograms of the film angles (bins of 5 degrees) and of the
+      // triangles' shape quality (bins of 0.05), start and end, for
+      // doc/remeshing.md.
+      std::array<unsigned int, 36> angle_in{}, angle_out{};
       for (const double a : start.film_angles)
-        out << "0," << a << "\n";
+        ++angle_in[std::min(35, int(a / 5))];
       for (const double a : end.film_angles)
-        out << "1," << a << "\n";
+        ++angle_out[std::min(35, int(a / 5))];
+      std::ofstream angles(results_file("ten_bubbles_relax_angles.csv"));
+      angles << "angle_from_deg,start_angles,end_angles\n";
+      for (unsigned int b = 0; b < 36; ++b)
+        angles << 5 * b << "," << angle_in[b] << "," << angle_out[b] << "\n";
+      std::array<unsigned int, 20> quality_in{}, quality_out{};
+      for (unsigned int t = 0; t < input.n_triangles(); ++t)
+        ++quality_in[std::min(19, int(20 * triangle_quality(input, t)))];
+      for (unsigned int t = 0; t < sim.state().mesh.n_triangles(); ++t)
+        ++quality_out[std::min(19, int(20 * triangle_quality(sim.state().mesh, t)))];
+      std::ofstream quality(results_file("ten_bubbles_relax_quality.csv"));
+      quality << "quality_from,input_triangles,relaxed_triangles\n";
+      for (unsigned int b = 0; b < 20; ++b)
+        quality << 0.05 * b << "," << quality_in[b] << "," << quality_out[b] << "\n";
     }
     check("ten bubbles relaxing: 60 steps without a stop", stopped.empty() && sim.state().step == 60,
           stopped.empty() ? std::to_string(sim.state().step) + " steps" : stopped);
