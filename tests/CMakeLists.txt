@@ -104,7 +104,8 @@ add_test(NAME program_arguments
 foreach(entry test_motion.catenoid:78 test_motion.oscillation:77 cli:74 kill_resume:47 program_arguments:34 study:38 media:24
               test_motion.double_bubble:37 test_motion.volume_and_mass:34 test_foam.continuity:31
               resume_identity:20 test_flow.rest_state:19 interruption:18 test_motion.stability_map:17 full_disk:16
-              test_flow.stability:16 test_foam.three_films_equilibrium:15 test_foam.foam_mass:15 test_flow.mass:20)
+              test_flow.stability:16 test_foam.three_films_equilibrium:15 test_foam.foam_mass:15 test_flow.mass:20
+              test_motion.four_bubbles_border_collapse:45 test_motion.ten_bubbles_relax:26 test_motion.ten_bubbles_clearance:12)
   string(REPLACE ":" ";" pair ${entry})
   list(GET pair 0 test)
   list(GET pair 1 seconds)

@@ -881,39 +881,89 @@ namespace
   /// coarser and faster): the middle film's borders with the outside air
   /// shorten until they collapse (T1, the border-removing direction), which
   /// leaves points where six borders meet; the vertex pop turns one into
-  /// the start of the new film between bubbles 3 and 4 (the T1's other
-  /// half), and none pops straight back (the hysteresis: without it the
-  /// border re-forms and collapses every step). Through it the bubbles
-  /// keep their air and the cluster its liquid.
+  /// the new film between bubbles 3 and 4 (the T1's other half), and none
+  /// pops straight back (the hysteresis: without it the border re-forms
+  /// and collapses every step). The new film grows until the four bubbles
+  /// touch pairwise (in 3D the planar four-bubble cluster becomes the
+  /// tetrahedral one, every pair sharing a film) and the cluster comes to
+  /// rest: the set of films changes exactly once, Plateau's laws hold again,
+  /// the films meet at 120 degrees (the motion only knows the forces), the
+  /// new film's area settles, and the bubbles keep their air and the
+  /// cluster its liquid throughout.
   void four_bubbles_border_collapse()
   {
     Simulation sim(source_dir + "/prm/four_bubbles_t1.prm",
-                   quiet({"Images/Interval=0", "Mesh/Bubble cluster/Mesh size=0.005", "Simulation/End time=0.62",
+                   quiet({"Images/Interval=0", "Mesh/Bubble cluster/Mesh size=0.005", "Simulation/End time=1.3",
                           "Normal motion/Volume change time=0.6"}));
     const PlateauCounts before = count_plateau(sim.state().mesh);
-    unsigned int        t1 = 0, first = 0;
+    const auto          films  = [](const SurfaceMesh &mesh) {
+      std::set<std::pair<int, int>> pairs;
+      for (const auto &r : mesh.regions)
+        pairs.insert(std::minmax(r[0], r[1]));
+      return pairs;
+    };
+    const auto area_between = [](const SurfaceMesh &mesh, int a, int b) {
+      double area = 0;
+      for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+        if (std::minmax(mesh.regions[t][0], mesh.regions[t][1]) == std::minmax(a, b))
+          {
+            const auto &v = mesh.triangles[t];
+            area += 0.5 * dealii::cross_product_3d(mesh.vertices[v[1]] - mesh.vertices[v[0]],
+                                                   mesh.vertices[v[2]] - mesh.vertices[v[0]])
+                            .norm();
+          }
+      return area;
+    };
+    auto         film_set = films(sim.state().mesh);
+    unsigned int t1 = 0, first = 0, film_set_changes = 0, most_six = 0;
+    double       area_at_1_2 = 0;
     sim.observe_steps([&](const FilmState &state) {
       t1 += state.report.t1_events;
       if (state.report.t1_events && !first)
         first = state.step;
+      if (const auto now = films(state.mesh); now != film_set)
+        {
+          ++film_set_changes;
+          film_set = now;
+        }
+      most_six = std::max(most_six, count_plateau(state.mesh).junctions_other);
+      if (state.step == 600)
+        area_at_1_2 = area_between(state.mesh, 3, 4);
     });
     const RunSummary    s     = sim.run();
-    const PlateauCounts after = count_plateau(sim.state().mesh);
-    std::cout << "  junctions with four borders " << before.junctions_four << " -> " << after.junctions_four
-              << ", others " << before.junctions_other << " -> " << after.junctions_other << "; first T1 at step "
-              << first << "\n";
+    const SurfaceMesh  &mesh  = sim.state().mesh;
+    const PlateauCounts after = count_plateau(mesh);
+    const double        area  = area_between(mesh, 3, 4);
+    double              diameter = 0;
+    std::vector<unsigned int> on_new_film;
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      if (std::minmax(mesh.regions[t][0], mesh.regions[t][1]) == std::minmax(3, 4))
+        on_new_film.insert(on_new_film.end(), mesh.triangles[t].begin(), mesh.triangles[t].end());
+    for (const unsigned int i : on_new_film)
+      for (const unsigned int j : on_new_film)
+        diameter = std::max(diameter, mesh.vertices[i].distance(mesh.vertices[j]));
+    const auto angles = plateau_angles(mesh);
+    std::cout << "  first T1 at step " << first << ", T1 events " << t1 << ", film sets " << film_set_changes
+              << "; new film 3|4: area " << area * 1e4 << " cm^2 (" << area_at_1_2 * 1e4 << " at 1.2 s), across "
+              << diameter * 100 << " cm; films off 120 deg by "
+              << PlateauAngles::mean_deviation(angles.film_angles, film_angle_ideal) << " on average (worst "
+              << PlateauAngles::worst_deviation(angles.film_angles, film_angle_ideal) << "), borders off 109.47 by "
+              << PlateauAngles::mean_deviation(angles.border_angles, border_angle_ideal) << "\n";
     check("four bubbles: Plateau's laws at the start (4 junctions of four borders)",
           before.junctions_four == 4 && before.junctions_other == 0 && before.borders_other == 0, before.junctions_four, "4");
     check("four bubbles: the middle film's outer borders collapse (T1 events)", t1 > 0 && first > 100, first,
           "a T1 after step 100");
-    unsigned int new_film = 0;
-    for (const auto &r : sim.state().mesh.regions)
-      new_film += std::min(r[0], r[1]) == 3 && std::max(r[0], r[1]) == 4;
-    std::cout << "  T1 events " << t1 << ", triangles between bubbles 3 and 4: " << new_film << "\n";
-    check("four bubbles: a film between bubbles 3 and 4 appears (the vertex pop)", new_film > 0, new_film, "> 0");
+    check("four bubbles: points where six borders meet on the way", most_six >= 1, most_six, ">= 1");
+    check("four bubbles: exactly one T1 (the set of films changes once: 3|4 appears)",
+          film_set_changes == 1 && film_set.count({3, 4}) == 1, film_set_changes, "1");
     check("four bubbles: no T1 flips back and forth", t1 <= 6, t1, "<= 6");
-    check("four bubbles: points where six borders meet, counted", after.junctions_other >= 1 && after.junctions_other <= 2,
-          after.junctions_other, "1 or 2");
+    check("four bubbles: Plateau's laws at rest", after.borders_other == 0 && after.junctions_other == 0,
+          after.junctions_other, "0");
+    check("four bubbles: the new film at rest (area within 1e-3 over the last 0.1 s)",
+          std::abs(area / area_at_1_2 - 1) < 1e-3, std::abs(area / area_at_1_2 - 1), "< 1e-3");
+    check("four bubbles: films at 120 degrees at rest (chords: within the h / 2R of the mesh)",
+          PlateauAngles::mean_deviation(angles.film_angles, film_angle_ideal) < 3,
+          PlateauAngles::mean_deviation(angles.film_angles, film_angle_ideal), "< 3 deg");
     check("four bubbles: air volumes through the T1", s.final.volume_drift < 1e-10, s.final.volume_drift, "< 1e-10");
     check("four bubbles: liquid through the T1", s.final.mass_drift < 1e-13, s.final.mass_drift, "< 1e-13");
   }
