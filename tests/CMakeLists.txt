@@ -80,7 +80,7 @@ lamella_test_program(test_foam junction_constant junction_split junction_blob fo
   fill_from_junction continuity foam_waves foam_solvers)
 lamella_test_program(test_output thickness_rate hdf5_velocity)
 lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble border_normal_space
-  volume_correction_weights weight relaxation_slide collapse_diagnosis mass_round_off auto_solver double_bubble_merge remeshed_equilibria four_bubbles_border_collapse ten_bubbles_clearance ten_bubbles_relax)
+  volume_correction_weights weight relaxation_slide collapse_diagnosis mass_round_off auto_solver double_bubble_merge remeshed_equilibria four_bubbles_border_collapse ten_bubbles_clearance ten_bubbles_relax twenty_bubbles_steps)
 lamella_test_program(test_remesh transfer_sampling liquid_through_edits velocity_transfer t1_pairing ten_bubbles_plateau thickness_adaptivity)
 # The authors' mesh lives beside the checkout (../shared/meshes); where it is
 # missing the case says so and CTest counts it as skipped, not passed.
@@ -105,7 +105,7 @@ foreach(entry test_motion.catenoid:78 test_motion.oscillation:77 cli:74 kill_res
               test_motion.double_bubble:37 test_motion.volume_and_mass:34 test_foam.continuity:31
               resume_identity:20 test_flow.rest_state:19 interruption:18 test_motion.stability_map:17 full_disk:16
               test_flow.stability:16 test_foam.three_films_equilibrium:15 test_foam.foam_mass:15 test_flow.mass:20
-              test_motion.four_bubbles_border_collapse:45 test_motion.ten_bubbles_relax:26 test_motion.ten_bubbles_clearance:12)
+              test_motion.four_bubbles_border_collapse:45 test_motion.ten_bubbles_relax:26 test_motion.ten_bubbles_clearance:12 test_motion.twenty_bubbles_steps:20)
   string(REPLACE ":" ";" pair ${entry})
   list(GET pair 0 test)
   list(GET pair 1 seconds)

@@ -1096,6 +1096,39 @@ namespace
           mean_end < 2. / 3 * mean_start, mean_end, "< 2/3 of " + std::to_string(mean_start));
   }
 
+  /// The same scene with twenty bubbles (10k vertices): its input remesh
+  /// leaves a few slivers below the Minimum quality that no edit mends;
+  /// with Hold slivers they are held instead of crushed (also after the
+  /// clearance has moved the others) and the run goes on (it stopped at
+  /// step 2), its air volumes and liquid kept, no film through another.
+  void twenty_bubbles_steps()
+  {
+    Simulation sim(source_dir + "/prm/ten_bubbles_relax.prm",
+                   quiet({"Mesh/Bubble cluster/Number of bubbles=20", "Simulation/End time=0.01", "Images/Interval=0",
+                          "Output/Interval=0"}));
+    unsigned int held = 0;
+    sim.observe_steps([&](const FilmState &state) { held += state.report.slivers_held; });
+    std::string stopped;
+    RunSummary  summary;
+    try
+      {
+        summary = sim.run();
+      }
+    catch (const std::exception &e)
+      {
+        stopped = e.what();
+      }
+    std::cout << "  " << sim.state().mesh.n_vertices() << " vertices, steps " << sim.state().step
+              << ", vertex steps held at slivers " << held << "\n";
+    check("twenty bubbles: 10 steps without a stop", stopped.empty() && sim.state().step == 10,
+          stopped.empty() ? std::to_string(sim.state().step) + " steps" : stopped);
+    check("twenty bubbles: slivers held", held > 0, held, "> 0");
+    check("twenty bubbles: air volumes", summary.final.volume_drift < 1e-10, summary.final.volume_drift, "< 1e-10");
+    check("twenty bubbles: liquid per component", summary.final.mass_drift < 1e-13, summary.final.mass_drift, "< 1e-13");
+    check("twenty bubbles: no intersecting films", intersecting_triangles(sim.state().mesh).empty(),
+          intersecting_triangles(sim.state().mesh).size(), "0");
+  }
+
   /// A vertex on a Plateau border moves in the plane normal to the border
   /// (its normal space has dimension 2: the films' tension may pull it
   /// along the border, but the border is no film and moving it along
@@ -1569,5 +1602,6 @@ int main(int argc, char **argv)
                                 {"remeshed_equilibria", remeshed_equilibria},
                                 {"four_bubbles_border_collapse", four_bubbles_border_collapse},
                                 {"ten_bubbles_clearance", ten_bubbles_clearance},
-                                {"ten_bubbles_relax", ten_bubbles_relax}});
+                                {"ten_bubbles_relax", ten_bubbles_relax},
+                                {"twenty_bubbles_steps", twenty_bubbles_steps}});
 }

@@ -489,6 +489,10 @@ namespace lamella
     if (keep_clearance)
       hold_to_clearance(state, dt, relax, weight, correction);
     lap("clearance");
+    // The clearance's corrections move the others more: checked again.
+    if (keep_shape && keep_clearance)
+      hold_slivers(state, dt, relax, weight, correction);
+    lap("slivers");
     std::vector<dealii::Point<3>> x(state.mesh.vertices);
     for (unsigned int i = 0; i < x.size(); ++i)
       {
