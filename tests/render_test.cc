@@ -13,8 +13,11 @@
 
 #include <lamella/base/errors.h>
 #include <lamella/base/parameters.h>
+#include <lamella/render/environment.h>
 #include <lamella/render/film_renderer.h>
+#include <lamella/render/hdr_image.h>
 #include <lamella/render/interference_colour.h>
+#include <lamella/render/pixel_samples.h>
 #include <lamella/mesh/surface_mesh.h>
 #include <lamella/render/png_image.h>
 
@@ -25,8 +28,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <string>
+#include <utility>
 
 using namespace lamella;
 using namespace lamella::render;
@@ -179,9 +184,9 @@ namespace
   void flat_film_face_on(FilmRenderer &renderer)
   {
     renderer.set_camera(axis_camera());
-    const double exposure = renderer.exposure(), grey = renderer.background();
+    const double exposure = renderer.exposure(), grey = renderer.environment().backdrop();
     // The mirror direction of the centre pixel is (0, -1, 0): the horizon.
-    const double sky = environment::radiance(vec(0, -1, 0), vec(0, 0, 1));
+    const double sky = Environment::sky_radiance(vec(0, -1, 0), vec(0, 0, 1));
     const SurfaceMesh film = square(dealii::Point<3>(0, 0, 0), vec(0.1, 0, 0), vec(0, 0, 0.1), 7);
 
     // The project's table with its own exposure (10): the reference colours.
@@ -281,7 +286,7 @@ namespace
 
     const dealii::Tensor<1, 3> view = vec(0, 1, 0);
     const dealii::Tensor<1, 3> mirror = view - 2 * (view * normal) * normal;
-    const double    sky = environment::radiance(mirror, vec(0, 0, 1));
+    const double    sky = Environment::sky_radiance(mirror, vec(0, 0, 1));
     const LinearRGB r60 = film_reflectance(d, std::cos(angle));
     const LinearRGB r0  = film_reflectance(d, 1.0);
     const LinearRGB pixel = linear_pixel(image, 50, 50);
@@ -289,7 +294,7 @@ namespace
     LinearRGB expected;
     for (unsigned int k = 0; k < 3; ++k)
       {
-        expected[k] = renderer.exposure() * r60[k] * sky + (1 - r60[k]) * renderer.background();
+        expected[k] = renderer.exposure() * r60[k] * sky + (1 - r60[k]) * renderer.environment().backdrop();
         worst       = std::max(worst, std::abs(pixel[k] - expected[k]));
         allowed     = std::max(allowed, quantisation(image.at(50, 50)[k]) + 1e-6);
       }
@@ -319,8 +324,8 @@ namespace
     write_png(results_dir() + "/render_hemisphere_300nm.png", front);
 
     const LinearRGB r   = film_reflectance(d, 1.0);
-    const double    sky = environment::radiance(vec(0, -1, 0), vec(0, 0, 1));
-    const double    e = renderer.exposure(), grey = renderer.background();
+    const double    sky = Environment::sky_radiance(vec(0, -1, 0), vec(0, 0, 1));
+    const double    e = renderer.exposure(), grey = renderer.environment().backdrop();
     LinearRGB one, two;
     for (unsigned int k = 0; k < 3; ++k)
       {
@@ -422,96 +427,422 @@ namespace
     const std::string fine = "subsection Images\n"
                              "  set Interval = 5\n"
                              "end\n";
+    const std::string missing_map = results_dir() + "/no_such_map.hdr";
+    std::filesystem::remove(missing_map);
+    const std::string broken_map = results_dir() + "/broken_map.hdr";
+    std::ofstream(broken_map) << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 8\n\x02\x02";
     const struct
     {
-      std::string override_text, entry;
-    } cases[] = {{"Images/Up=0.15, -0.25, 0.12", "Images/Up"},
-                 {"Images/Field of view=180", "Images/Field of view"},
-                 {"Images/Field of view=0", "Images/Field of view"},
-                 {"Images/Width=0", "Images/Width"},
-                 {"Images/Height=9000", "Images/Height"},
-                 {"Images/Exposure=0", "Images/Exposure"},
-                 {"Images/Anti-aliasing=0", "Images/Anti-aliasing"},
-                 {"Images/Anti-aliasing=9", "Images/Anti-aliasing"}};
+      std::string override_text, entry, problem;
+    } cases[] = {{"Images/Up=0.15, -0.25, 0.12", "Images/Up", ""},
+                 {"Images/Field of view=180", "Images/Field of view", ""},
+                 {"Images/Field of view=0", "Images/Field of view", ""},
+                 {"Images/Width=0", "Images/Width", ""},
+                 {"Images/Height=9000", "Images/Height", ""},
+                 {"Images/Exposure=0", "Images/Exposure", ""},
+                 {"Images/Samples per pixel=0", "Images/Samples per pixel", "1 to 1024"},
+                 {"Images/Samples per pixel=1025", "Images/Samples per pixel", "1 to 1024"},
+                 {"Images/Anti-aliasing=4", "Images/Anti-aliasing", "replaced by Images/Samples per pixel"},
+                 {"Images/Aperture=-0.01", "Images/Aperture", "lens radius"},
+                 {"Images/Focus distance=-1", "Images/Focus distance", "focus distance"},
+                 {"Images/Environment=sunset", "Images/Environment", "expected 'studio', 'sky' or"},
+                 {"Images/Environment=map.exr", "Images/Environment", "OpenEXR"},
+                 {"Images/Environment=" + missing_map, "Images/Environment = '" + missing_map + "'",
+                  "No such file or directory"},
+                 {"Images/Environment=" + broken_map, "Images/Environment = '" + broken_map + "'",
+                  "truncated"}};
     for (const auto &c : cases)
       {
         const std::string m = error(fine, {c.override_text});
         check("'" + c.override_text + "' is an InputError naming " + c.entry,
-              m.find(c.entry) != std::string::npos && m.find('\n') == std::string::npos, m);
+              m.find(c.entry) != std::string::npos && m.find(c.problem) != std::string::npos &&
+                m.find('\n') == std::string::npos,
+              m);
       }
 
     FilmRenderer renderer;
     parse(fine, {"Images/Width=320"}, renderer);
     const Camera &c = renderer.camera();
-    check("good file: interval, size and defaults read",
+    check("good file: interval, size and defaults read (studio, 4 rays a pixel, a pinhole)",
           renderer.interval() == 5 && c.width == 320 && c.height == 480 &&
             c.field_of_view_degrees == 35 && std::abs(c.position[1] + 0.25) < 1e-15 &&
-            renderer.background() == 0.18 && renderer.exposure() == 1,
+            renderer.environment().look() == Environment::Look::studio && renderer.exposure() == 1 &&
+            renderer.samples_per_pixel() == 4 && c.aperture == 0,
           "interval " + std::to_string(renderer.interval()) + ", " + std::to_string(c.width) +
-            " x " + std::to_string(c.height) + ", fov " + text(c.field_of_view_degrees));
+            " x " + std::to_string(c.height) + ", fov " + text(c.field_of_view_degrees) + ", " +
+            renderer.environment().name() + ", " + std::to_string(renderer.samples_per_pixel()) +
+            " rays a pixel");
+    FilmRenderer sky;
+    parse(fine, {"Images/Environment=sky", "Images/Background=0.3"}, sky);
+    check("Environment = sky with its Background read", sky.environment().look() == Environment::Look::sky &&
+          sky.environment().backdrop() == 0.3, sky.environment().name() + ", " + text(sky.environment().backdrop()));
+    FilmRenderer no_images;
+    parse(fine, {"Images/Interval=0", "Images/Environment=" + missing_map}, no_images);
+    check("without images a missing map is not read", no_images.interval() == 0, "accepted");
   }
 
-  // 8: anti-aliasing. The face-on square's left edge is at x = 50.5 -
-  // 50.5 * 0.1 / tan(10 deg) = 21.86 pixels: pixel 21 is 14 % film. One
-  // ray per pixel sees it as backdrop; 4 x 4 rays see 1 of 4 columns of
-  // sub-pixels (centres 21.125 ... 21.875) on the film, so the pixel is a
-  // quarter film, three quarters backdrop, averaged in linear light. The
-  // interior and the backdrop stay as they were.
-  void anti_aliasing(FilmRenderer &renderer)
+  // Mean square difference of two images in linear light, per channel.
+  double rms_difference(const RgbImage &a, const RgbImage &b)
   {
+    double sum = 0;
+    for (unsigned int y = 0; y < a.height; ++y)
+      for (unsigned int x = 0; x < a.width; ++x)
+        {
+          const LinearRGB p = linear_pixel(a, x, y), q = linear_pixel(b, x, y);
+          for (unsigned int k = 0; k < 3; ++k)
+            sum += (p[k] - q[k]) * (p[k] - q[k]);
+        }
+    return std::sqrt(sum / (3.0 * a.width * a.height));
+  }
+
+  // 8: samples per pixel. The strata tile the pixel, one sample in each;
+  // the samples are the same on every call. A bright square turned by 30
+  // degrees in its plane (slanted edges, none along the pixel grid): the
+  // RMS error against a 64-ray reference falls at 4 and 16 rays to under
+  // half of one ray's, where only the edges differ.
+  void samples_per_pixel(FilmRenderer &renderer)
+  {
+    bool        tiled = true;
+    std::string worst;
+    for (const unsigned int n : {1u, 2u, 3u, 4u, 5u, 8u, 16u, 64u})
+      {
+        const PixelSamples pattern(n);
+        std::vector<PixelSamples::Point> film, lens, again, again_lens, other, other_lens;
+        pattern.pixel(7, 3, film, lens);
+        pattern.pixel(7, 3, again, again_lens);
+        pattern.pixel(8, 3, other, other_lens);
+        double area = 0;
+        bool   inside = film.size() == n && lens.size() == n && film == again && lens == again_lens &&
+                      (n == 1 || film != other);
+        for (unsigned int k = 0; k < n; ++k)
+          {
+            const auto c = pattern.cell(k);
+            area += c[2] * c[3];
+            inside = inside && film[k][0] >= c[0] && film[k][0] < c[0] + c[2] && film[k][1] >= c[1] &&
+                     film[k][1] < c[1] + c[3] && std::abs(c[2] * c[3] - 1.0 / n) < 1e-15 &&
+                     std::hypot(lens[k][0], lens[k][1]) <= 1.0;
+          }
+        if (!inside || std::abs(area - 1) > 1e-12)
+          {
+            tiled = false;
+            worst += std::to_string(n) + " ";
+          }
+      }
+    check("1 to 64 samples: equal cells tile the pixel, one sample each, the same every call",
+          tiled, tiled ? "all" : "wrong for " + worst);
+
     renderer.set_camera(axis_camera());
     const double exposure = renderer.exposure();
-    renderer.set_exposure(10); // a bright film: the mix is far from both
-    const SurfaceMesh film = square(dealii::Point<3>(0, 0, 0), vec(0.1, 0, 0), vec(0, 0, 0.1), 7);
+    renderer.set_exposure(5); // a bright film, not clipped: its edge is far from the backdrop
+    const double c30 = std::cos(pi / 6), s30 = std::sin(pi / 6);
+    const SurfaceMesh film =
+      square(dealii::Point<3>(0, 0, 0), vec(0.1 * c30, 0, 0.1 * s30), vec(-0.1 * s30, 0, 0.1 * c30), 7);
     const std::vector<double> h(film.n_vertices(), 550 * nm);
-    const RgbImage one = renderer.image(film, h);
-    renderer.set_anti_aliasing(4);
-    const RgbImage sixteen = renderer.image(film, h);
-    renderer.set_anti_aliasing(1);
+    std::map<unsigned int, RgbImage> images;
+    for (const unsigned int n : {1u, 4u, 16u, 64u})
+      {
+        renderer.set_samples_per_pixel(n);
+        images[n] = renderer.image(film, h);
+      }
+    renderer.set_samples_per_pixel(1);
     renderer.set_exposure(exposure);
-    write_png(results_dir() + "/render_anti_aliasing_4x4.png", sixteen);
+    write_png(results_dir() + "/render_samples_1.png", images[1]);
+    write_png(results_dir() + "/render_samples_4.png", images[4]);
+    write_png(results_dir() + "/render_samples_64.png", images[64]);
 
-    const unsigned char backdrop = srgb_byte(renderer.background());
-    const auto same = [](const RgbImage &a, const RgbImage &b, unsigned int x, unsigned int y, int levels) {
+    const double e1 = rms_difference(images[1], images[64]), e4 = rms_difference(images[4], images[64]),
+                 e16 = rms_difference(images[16], images[64]);
+    check("4 rays a pixel: RMS edge error against 64 rays under half of one ray's", e4 < 0.5 * e1,
+          text(e4) + " < 0.5 * " + text(e1));
+    check("16 rays a pixel: under 4 rays'", e16 < e4, text(e16) + " < " + text(e4));
+
+    const unsigned char backdrop = srgb_byte(renderer.environment().backdrop());
+    const auto same = [&](unsigned int x, unsigned int y, int levels) {
       for (unsigned int k = 0; k < 3; ++k)
-        if (std::abs(int(a.at(x, y)[k]) - int(b.at(x, y)[k])) > levels)
+        if (std::abs(int(images[1].at(x, y)[k]) - int(images[64].at(x, y)[k])) > levels)
           return false;
       return true;
     };
-    check("4 x 4 rays: the interior as with one ray (within 1 level)", same(one, sixteen, 50, 50, 1) &&
-          same(one, sixteen, 30, 70, 1), text(linear_pixel(sixteen, 50, 50)));
-    check("4 x 4 rays: the backdrop exactly", same(one, sixteen, 5, 50, 0) && one.at(5, 50)[0] == backdrop,
-          std::to_string(sixteen.at(5, 50)[0]));
-    check("one ray: pixel 21 is backdrop, 22 film", one.at(21, 50)[1] == backdrop && one.at(22, 50)[1] != backdrop,
-          std::to_string(one.at(21, 50)[1]) + ", " + std::to_string(one.at(22, 50)[1]));
-    const LinearRGB mixed = linear_pixel(sixteen, 21, 50), inside = linear_pixel(sixteen, 22, 50);
-    const double    grey  = decode_srgb(backdrop / 255.0);
-    bool            quarter = true;
-    std::string     fractions;
-    for (unsigned int k = 0; k < 3; ++k)
-      {
-        // The film's share of the pixel's light, in each channel that
-        // differs and is not clipped to white (the rays' light is averaged
-        // before the clip, so a clipped channel's share is larger).
-        if (std::abs(inside[k] - grey) < 0.05 || inside[k] > 0.99)
-          continue;
-        const double f = (mixed[k] - grey) / (inside[k] - grey);
-        fractions += text(f) + " ";
-        quarter = quarter && std::abs(f - 0.25) < 0.02;
-      }
-    check("4 x 4 rays: the edge pixel is a quarter film in linear light", quarter && !fractions.empty(),
-          "film fraction per channel " + fractions);
+    check("64 rays: the interior as with one ray (within 1 level), the backdrop exactly",
+          same(50, 50, 1) && same(40, 60, 1) && same(3, 50, 0) && images[64].at(3, 50)[0] == backdrop,
+          text(linear_pixel(images[64], 50, 50)));
 
     bool refused = false;
     try
       {
-        renderer.set_anti_aliasing(0);
+        renderer.set_samples_per_pixel(0);
       }
     catch (const std::invalid_argument &)
       {
         refused = true;
       }
-    check("anti-aliasing 0 is refused", refused && renderer.anti_aliasing() == 1, refused ? "refused" : "accepted");
+    check("0 samples per pixel are refused", refused && renderer.samples_per_pixel() == 1,
+          refused ? "refused" : "accepted");
+  }
+
+  // ----------------------------------------------------- environment map
+
+  // RGBE of the three colours of the test map, each exact in that format:
+  // A = (2, 0.5, 0.25), B = (1/32, 1/8, 1/2), C = (1/8, 1/8, 1/8).
+  using Rgbe = std::array<unsigned char, 4>;
+  constexpr Rgbe rgbe_a{{128, 32, 16, 130}}, rgbe_b{{8, 32, 128, 128}}, rgbe_c{{128, 128, 128, 126}};
+  const LinearRGB colour_a{{2.0, 0.5, 0.25}}, colour_b{{1.0 / 32, 1.0 / 8, 1.0 / 2}},
+    colour_c{{1.0 / 8, 1.0 / 8, 1.0 / 8}};
+
+  // The 8 x 4 map's column: 1 and 2 are A (about -y, with up z: u = 1/4),
+  // 5 and 6 are B (+y, u = 3/4), the rest C; the same in every row.
+  Rgbe map_texel(unsigned int column)
+  {
+    return column == 1 || column == 2 ? rgbe_a : column == 5 || column == 6 ? rgbe_b : rgbe_c;
+  }
+
+  // The map's file as Radiance writes it: the header, then the scanlines
+  // flat (4 bytes a pixel), or run-length encoded by channel (2, 2, width,
+  // then packets: a count c > 128 repeats the next byte c - 128 times,
+  // else c bytes follow), top row first (-Y) or bottom row first (+Y).
+  std::string map_file_bytes(bool run_length, bool bottom_up)
+  {
+    std::string bytes = "#?RADIANCE\n# lamella's render test\nFORMAT=32-bit_rle_rgbe\nEXPOSURE=1\n\n";
+    bytes += bottom_up ? "+Y 4 +X 8\n" : "-Y 4 +X 8\n";
+    for (unsigned int row = 0; row < 4; ++row)
+      {
+        if (!run_length)
+          {
+            for (unsigned int x = 0; x < 8; ++x)
+              for (const unsigned char b : map_texel(x))
+                bytes += char(b);
+            continue;
+          }
+        bytes += std::string{char(2), char(2), char(0), char(8)};
+        for (unsigned int channel = 0; channel < 4; ++channel)
+          for (unsigned int x = 0; x < 8;)
+            {
+              unsigned int n = 1;
+              while (x + n < 8 && map_texel(x + n)[channel] == map_texel(x)[channel])
+                ++n;
+              if (n >= 2)
+                bytes += std::string{char(128 + n), char(map_texel(x)[channel])};
+              else
+                bytes += std::string{char(1), char(map_texel(x)[channel])};
+              x += n;
+            }
+      }
+    return bytes;
+  }
+
+  // 9: an environment map. The reader gives the exact texels from flat,
+  // run-length encoded and bottom-up files, and refuses a truncated one.
+  // The face-on 100 nm film reflects A (the mirror direction -y) and
+  // shows B through it (+y), and the backdrop around it is B.
+  void environment_map(FilmRenderer &renderer)
+  {
+    std::vector<HdrImage> read;
+    for (const auto &[run_length, bottom_up] : {std::pair{false, false}, {true, false}, {true, true}})
+      {
+        const std::string file = results_dir() + "/render_map_" + (run_length ? "rle" : "flat") +
+                                 (bottom_up ? "_bottom_up" : "") + ".hdr";
+        std::ofstream(file, std::ios::binary) << map_file_bytes(run_length, bottom_up);
+        read.push_back(read_hdr(file));
+      }
+    bool exact = true;
+    for (const HdrImage &m : read)
+      {
+        exact = exact && m.width == 8 && m.height == 4;
+        for (unsigned int y = 0; exact && y < 4; ++y)
+          for (unsigned int x = 0; x < 8; ++x)
+            {
+              const Rgbe      t = map_texel(x);
+              const LinearRGB c = t == rgbe_a ? colour_a : t == rgbe_b ? colour_b : colour_c;
+              for (unsigned int k = 0; k < 3; ++k)
+                exact = exact && m.at(x, y)[k] == float(c[k]);
+            }
+      }
+    check("8 x 4 map read exactly from flat, run-length and bottom-up files", exact,
+          text(read[1].at(1, 0)[0]) + ", " + text(read[1].at(5, 0)[2]));
+
+    const std::string cut = results_dir() + "/render_map_truncated.hdr";
+    const std::string bytes = map_file_bytes(true, false);
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 5);
+    std::string problem = "(read)";
+    try
+      {
+        read_hdr(cut);
+      }
+    catch (const std::runtime_error &e)
+      {
+        problem = e.what();
+      }
+    check("a truncated map is refused in one line naming the file and the scanline",
+          problem.find(cut) != std::string::npos && problem.find("scanline 3 is truncated") != std::string::npos,
+          problem);
+
+    renderer.set_camera(axis_camera());
+    const Environment sky = renderer.environment();
+    renderer.set_environment(Environment::map(read[1], "test map"));
+    const double      d    = 100 * nm;
+    const SurfaceMesh film = square(dealii::Point<3>(0, 0, 0), vec(0.1, 0, 0), vec(0, 0, 0.1), 7);
+    const RgbImage    image = renderer.image(film, std::vector<double>(film.n_vertices(), d));
+    renderer.set_environment(sky);
+    write_png(results_dir() + "/render_environment_map.png", image);
+
+    const LinearRGB r = film_reflectance(d, 1.0), pixel = linear_pixel(image, 50, 50);
+    LinearRGB       expected;
+    double          worst = 0, allowed = 0;
+    bool            backdrop = true;
+    for (unsigned int k = 0; k < 3; ++k)
+      {
+        expected[k] = renderer.exposure() * r[k] * colour_a[k] + (1 - r[k]) * colour_b[k];
+        worst       = std::max(worst, std::abs(pixel[k] - expected[k]));
+        allowed     = std::max(allowed, quantisation(image.at(50, 50)[k]) + 1e-6);
+        backdrop    = backdrop && image.at(50, 5)[k] == srgb_byte(colour_b[k]);
+      }
+    check("map: the film's centre = exposure R A (mirrored, -y) + (1 - R) B (through it, +y)",
+          worst <= allowed,
+          "pixel " + text(pixel) + ", expected " + text(expected) + ", error " + text(worst) + " <= " +
+            text(allowed));
+    check("map: above the film the map's B is seen exactly", backdrop,
+          std::to_string(image.at(50, 5)[0]) + ", " + std::to_string(image.at(50, 5)[1]) + ", " +
+            std::to_string(image.at(50, 5)[2]));
+  }
+
+  // ------------------------------------------------------------- studio
+
+  // 10: the studio. Its lights are soft rectangles (full inside, nothing
+  // past the edge, between on the soft rim); around the film the floor
+  // fades to black at the horizon; a face-on film mirrors the key light
+  // behind the camera in vivid colour; from the default camera no light
+  // is seen directly.
+  void studio()
+  {
+    FilmRenderer renderer; // the default look
+    Camera       camera = axis_camera();
+    renderer.set_camera(camera);
+    renderer.set_samples_per_pixel(1);
+    const double      d    = 550 * nm;
+    const SurfaceMesh film = square(dealii::Point<3>(0, 0, 0), vec(0.1, 0, 0), vec(0, 0, 0.1), 7);
+    const RgbImage    image = renderer.image(film, std::vector<double>(film.n_vertices(), d));
+    write_png(results_dir() + "/render_studio_550nm.png", image);
+    const Environment &world = renderer.environment();
+
+    const AreaLight &key = world.lights().at(0);
+    const auto       at  = [&](double x, double y) { // a direction on the key's plane
+      const dealii::Tensor<1, 3> p = key.centre + x * key.half_across * key.across + y * key.half_along * key.along;
+      return p / p.norm();
+    };
+    const double inner = key(at(0.5, 0.5)), rim = key(at(0.9, 0)), outer = key(at(1.01, 0)),
+                 behind = key(-key.centre);
+    check("studio: 3 lights; the key is full inside, between on its soft rim, dark past its edge",
+          world.lights().size() == 3 && inner == Environment::key_radiance && rim > 0 && rim < inner &&
+            outer == 0 && behind == 0,
+          text(inner) + ", " + text(rim) + ", " + text(outer) + ", " + text(behind));
+
+    // Pixel (50, 90): direction forward + v down, below the horizon.
+    const double               v = (2.0 * 90.5 / 101 - 1.0) * std::tan(10 * pi / 180);
+    const dealii::Tensor<1, 3> below = vec(0, 1, -v) / std::sqrt(1 + v * v);
+    const double               floor = Environment::floor_radiance * (-below[2]);
+    check("studio: below the horizon the floor, floor radiance * (-d . up)",
+          image.at(50, 90)[0] == srgb_byte(floor) && image.at(50, 90)[2] == srgb_byte(floor) &&
+            image.at(50, 5)[1] == 0,
+          std::to_string(image.at(50, 90)[0]) + " (expected " + std::to_string(srgb_byte(floor)) +
+            "), above the horizon " + std::to_string(image.at(50, 5)[1]));
+
+    const LinearRGB r = film_reflectance(d, 1.0), pixel = linear_pixel(image, 50, 50),
+                    seen = world.reflected(vec(0, -1, 0));
+    double worst = 0, allowed = 0;
+    for (unsigned int k = 0; k < 3; ++k)
+      {
+        worst   = std::max(worst, std::abs(pixel[k] - r[k] * seen[k])); // nothing beyond: +y is black
+        allowed = std::max(allowed, quantisation(image.at(50, 50)[k]) + 1e-6);
+      }
+    // The same film in the sky look: washed out by the grey backdrop it is
+    // seen against.
+    renderer.set_environment(Environment::sky(0.18));
+    const RgbImage grey = renderer.image(film, std::vector<double>(film.n_vertices(), d));
+    const auto     chroma_levels = [](const unsigned char *byte) {
+      return *std::max_element(byte, byte + 3) - *std::min_element(byte, byte + 3);
+    };
+    const unsigned char *byte = image.at(50, 50);
+    check("studio: the face-on film = R * key light, not clipped, 3 times as colourful as in the sky look",
+          seen[0] == Environment::key_radiance && worst <= allowed &&
+            chroma_levels(byte) > 3 * chroma_levels(grey.at(50, 50)) && *std::max_element(byte, byte + 3) < 255,
+          "pixel " + text(pixel) + ", error " + text(worst) + " <= " + text(allowed) + ", chroma " +
+            std::to_string(chroma_levels(byte)) + " levels of 255, in the sky " +
+            std::to_string(chroma_levels(grey.at(50, 50))));
+
+    FilmRenderer wide; // default camera and size, no film: only the floor and the dark
+    const SurfaceMesh nothing;
+    const RgbImage    empty = wide.image(nothing, {});
+    const auto        brightest = *std::max_element(empty.pixels.begin(), empty.pixels.end());
+    check("studio: from the default camera no light is in view", brightest < 80,
+          "brightest byte " + std::to_string(brightest) + " < 80");
+  }
+
+  // ------------------------------------------------------- depth of field
+
+  // The 10-90 % width in pixels of the edge of the face-on square along
+  // rows 40-60 (averaged), from the left of pixel 8 to pixel 40.
+  double edge_width(const RgbImage &image)
+  {
+    std::vector<double> profile(41, 0.0);
+    for (unsigned int y = 40; y <= 60; ++y)
+      for (unsigned int x = 8; x <= 40; ++x)
+        {
+          const LinearRGB p = linear_pixel(image, x, y);
+          profile[x] += (p[0] + p[1] + p[2]) / 21;
+        }
+    const double low = profile[8], high = profile[40];
+    const auto   crossing = [&](double fraction) {
+      const double level = low + fraction * (high - low);
+      for (unsigned int x = 8; x < 40; ++x)
+        if ((profile[x] - level) * (profile[x + 1] - level) <= 0 && profile[x] != profile[x + 1])
+          return x + (level - profile[x]) / (profile[x + 1] - profile[x]);
+      return -1.0;
+    };
+    return crossing(0.9) - crossing(0.1);
+  }
+
+  // 11: depth of field. The face-on square 1 m away with a lens of radius
+  // 2 cm: in focus at 1 m its edge stays sharp; focused at 0.5 m it is
+  // blurred by a disk of radius a |1/z - 1/f| in the image plane (at
+  // distance 1), 5.7 pixels here, whose edge rises from 10 to 90 % over
+  // 1.374 radii.
+  void depth_of_field()
+  {
+    FilmRenderer renderer;
+    renderer.set_environment(Environment::sky(0.18));
+    renderer.set_samples_per_pixel(64);
+    renderer.set_exposure(3);
+    const SurfaceMesh         film = square(dealii::Point<3>(0, 0, 0), vec(0.1, 0, 0), vec(0, 0, 0.1), 7);
+    const std::vector<double> h(film.n_vertices(), 550 * nm);
+    Camera                    camera = axis_camera();
+    camera.aperture                  = 0.02;
+    renderer.set_camera(camera);
+    const RgbImage sharp = renderer.image(film, h);
+    camera.focus_distance = 0.5;
+    renderer.set_camera(camera);
+    const RgbImage blurred = renderer.image(film, h);
+    write_png(results_dir() + "/render_depth_of_field.png", blurred);
+
+    const double pixels_per_unit = 50.5 / std::tan(10 * pi / 180);
+    const double radius          = 0.02 * std::abs(1.0 / 1.0 - 1.0 / 0.5) * pixels_per_unit;
+    const double w_sharp = edge_width(sharp), w_blurred = edge_width(blurred);
+    check("aperture 2 cm, focused on the film: the edge stays sharp (10-90 % within 1.5 pixels)",
+          w_sharp > 0 && w_sharp < 1.5, text(w_sharp) + " pixels");
+    check("focused at half the distance: the edge blurred over 1.374 blur radii (within 20 %)",
+          std::abs(w_blurred - 1.374 * radius) < 0.2 * 1.374 * radius,
+          text(w_blurred) + " pixels, expected " + text(1.374 * radius));
+
+    bool refused = false;
+    try
+      {
+        camera.aperture = -1;
+        renderer.set_camera(camera);
+      }
+    catch (const std::invalid_argument &)
+      {
+        refused = true;
+      }
+    check("a negative aperture is refused", refused, refused ? "refused" : "accepted");
   }
 
   // The Embree scene is built once per topology; a static mesh costs no
@@ -583,11 +914,18 @@ namespace
       }
     const double moving =
       std::chrono::duration<double, std::milli>(clock::now() - t0).count() / repeats;
-    std::printf("TIME %u-triangle bubble, 640x480, %u threads: first image %.1f ms (Embree "
-                "scene built), then %.1f ms per image (static mesh), %.1f ms per image "
-                "(vertices moving: buffer update and BVH rebuild); %s\n",
-                ball.n_triangles(), dealii::MultithreadInfo::n_threads(), first, still, moving,
-                file.c_str());
+    const unsigned int rays = renderer.samples_per_pixel();
+    renderer.set_samples_per_pixel(1);
+    t0 = clock::now();
+    for (unsigned int i = 0; i < repeats; ++i)
+      renderer.image(ball, h);
+    const double one_ray =
+      std::chrono::duration<double, std::milli>(clock::now() - t0).count() / repeats;
+    std::printf("TIME %u-triangle bubble, 640x480, %u threads, %u rays a pixel: first image %.1f ms "
+                "(Embree scene built), then %.1f ms per image (static mesh), %.1f ms per image "
+                "(vertices moving: buffer update and BVH rebuild); one ray a pixel %.1f ms; %s\n",
+                ball.n_triangles(), dealii::MultithreadInfo::n_threads(), rays, first, still, moving,
+                one_ray, file.c_str());
   }
 } // namespace
 
@@ -604,7 +942,11 @@ int main(int argc, char **argv)
         std::printf("TIME reflectance table (built once per process): %.0f ms\n",
                     std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
                                                               start).count());
+        // The checks of the light model by hand use the sky look and one
+        // ray through each pixel's centre.
         shared = std::make_unique<FilmRenderer>();
+        shared->set_environment(Environment::sky(0.18));
+        shared->set_samples_per_pixel(1);
       }
     return *shared;
   };
@@ -614,7 +956,10 @@ int main(int argc, char **argv)
      {"flat_film_tilted", [&] { flat_film_tilted(renderer()); }},
      {"sphere", [&] { sphere(renderer()); }},
      {"png_file", [&] { png_file(renderer()); }},
-     {"anti_aliasing", [&] { anti_aliasing(renderer()); }},
+     {"samples_per_pixel", [&] { samples_per_pixel(renderer()); }},
+     {"environment_map", [&] { environment_map(renderer()); }},
+     {"studio", studio},
+     {"depth_of_field", depth_of_field},
      {"parameters", parameters},
      {"scene_cache", scene_cache},
      {"timing", timing}});

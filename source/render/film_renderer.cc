@@ -7,11 +7,14 @@
 #include <lamella/base/parameters.h>
 #include <lamella/mesh/surface_mesh.h>
 #include <lamella/render/film_renderer.h>
+#include <lamella/render/hdr_image.h>
 #include <lamella/render/interference_colour.h>
+#include <lamella/render/pixel_samples.h>
 
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -84,6 +87,29 @@ namespace lamella::render
       return "";
     }
 
+    std::string aperture_problem(const Camera &c)
+    {
+      if (!(c.aperture >= 0.0 && std::isfinite(c.aperture)))
+        return "the lens radius must be 0 (a pinhole) or positive";
+      return "";
+    }
+
+    std::string focus_problem(const Camera &c)
+    {
+      if (!(c.focus_distance >= 0.0 && std::isfinite(c.focus_distance)))
+        return "the focus distance must be positive, or 0 for the distance to the camera target";
+      return "";
+    }
+
+    // "studio", "sky", or what a map file's name ends with, in lower case.
+    std::string ending(const std::string &name, std::size_t length)
+    {
+      std::string tail = name.size() >= length ? name.substr(name.size() - length) : "";
+      for (char &ch : tail)
+        ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      return tail;
+    }
+
     std::string size_problem(unsigned long pixels)
     {
       if (pixels == 0 || pixels > max_pixels)
@@ -96,18 +122,21 @@ namespace lamella::render
     {
       Vector origin, forward, right, down;
       double half_width, half_height; // tan of the half angles
-      Vector sky_up;
+      Vector world_up;
+      double lens_radius, focus; // focus: distance of the sharp plane along forward
 
       explicit View(const Camera &c)
       {
-        origin  = c.position;
-        forward = (c.target - c.position) / (c.target - c.position).norm();
-        sky_up  = c.up / c.up.norm();
-        right   = dealii::cross_product_3d(forward, sky_up);
+        origin   = c.position;
+        forward  = (c.target - c.position) / (c.target - c.position).norm();
+        world_up = c.up / c.up.norm();
+        right    = dealii::cross_product_3d(forward, world_up);
         right /= right.norm();
         down        = dealii::cross_product_3d(forward, right);
         half_height = std::tan(0.5 * c.field_of_view_degrees * dealii::numbers::PI / 180.0);
         half_width  = half_height * double(c.width) / double(c.height);
+        lens_radius = c.aperture;
+        focus       = c.focus_distance > 0.0 ? c.focus_distance : (c.target - c.position).norm();
       }
 
       // Through the point (x, y) of the image, in pixels from its top left
@@ -119,7 +148,73 @@ namespace lamella::render
         const Vector d = forward + u * right + v * down;
         return d / d.norm();
       }
+
+      // A thin lens: the ray from the point @p lens of the unit disk,
+      // scaled to the lens radius, through the point that the pinhole ray
+      // @p pinhole meets on the plane in focus.
+      void lens_ray(const Vector &pinhole, const PixelSamples::Point &lens, Vector &from, Vector &direction) const
+      {
+        if (lens_radius == 0.0)
+          {
+            from      = origin;
+            direction = pinhole;
+            return;
+          }
+        const Vector sharp = origin + (focus / (pinhole * forward)) * pinhole;
+        from               = origin + lens_radius * (lens[0] * right - lens[1] * down);
+        direction          = (sharp - from) / (sharp - from).norm();
+      }
     };
+
+    // The shading normal at each triangle corner: the area-weighted mean of
+    // the normals of the triangles around the corner's vertex that lie
+    // within crease_degrees of this triangle's plane (so the films meeting
+    // at a Plateau border, 60 or 120 degrees apart, keep their own), each
+    // turned to this triangle's side (the films are two-sided and need not
+    // be oriented alike). 9 floats a triangle.
+    constexpr double crease_degrees = 40.0;
+
+    void corner_normals(const SurfaceMesh &mesh, std::vector<float> &normals)
+    {
+      const std::size_t n_triangles = mesh.triangles.size();
+      std::vector<Vector> area_normal(n_triangles), unit_normal(n_triangles);
+      std::vector<unsigned int> first(mesh.vertices.size() + 1, 0), around(3 * n_triangles);
+      for (std::size_t t = 0; t < n_triangles; ++t)
+        {
+          const auto &tri = mesh.triangles[t];
+          area_normal[t]  = dealii::cross_product_3d(mesh.vertices[tri[1]] - mesh.vertices[tri[0]],
+                                                    mesh.vertices[tri[2]] - mesh.vertices[tri[0]]);
+          const double length = area_normal[t].norm();
+          unit_normal[t]      = length > 0.0 ? area_normal[t] / length : Vector();
+          for (const unsigned int v : tri)
+            ++first[v + 1];
+        }
+      for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+        first[v + 1] += first[v];
+      std::vector<unsigned int> filled(first.begin(), first.end() - 1);
+      for (std::size_t t = 0; t < n_triangles; ++t)
+        for (const unsigned int v : mesh.triangles[t])
+          around[filled[v]++] = t;
+
+      const double crease = std::cos(crease_degrees * dealii::numbers::PI / 180.0);
+      normals.resize(9 * n_triangles);
+      for (std::size_t t = 0; t < n_triangles; ++t)
+        for (unsigned int k = 0; k < 3; ++k)
+          {
+            const unsigned int v = mesh.triangles[t][k];
+            Vector             sum;
+            for (unsigned int i = first[v]; i < first[v + 1]; ++i)
+              {
+                const double c = unit_normal[t] * unit_normal[around[i]];
+                if (std::abs(c) >= crease)
+                  sum += (c < 0.0 ? -1.0 : 1.0) * area_normal[around[i]];
+              }
+            const double length = sum.norm();
+            const Vector n      = length > 0.0 ? sum / length : unit_normal[t];
+            for (unsigned int d = 0; d < 3; ++d)
+              normals[9 * t + 3 * k + d] = float(n[d]);
+          }
+    }
 
     void embree_error(void *user, RTCError code, const char *message)
     {
@@ -130,13 +225,6 @@ namespace lamella::render
   } // namespace
 
   // ---------------------------------------------------------------- colour
-
-  double environment::radiance(const Vector &direction, const Vector &up)
-  {
-    const double s = std::clamp(direction * up, -1.0, 1.0);
-    const double w = 0.5 * (1.0 + s);
-    return ground + (zenith - ground) * w * w;
-  }
 
   double encode_srgb(double linear)
   {
@@ -175,8 +263,8 @@ namespace lamella::render
 
   std::string camera_problem(const Camera &c)
   {
-    for (const std::string &p :
-         {position_problem(c), fov_problem(c), size_problem(c.width), size_problem(c.height)})
+    for (const std::string &p : {position_problem(c), fov_problem(c), size_problem(c.width),
+                                 size_problem(c.height), aperture_problem(c), focus_problem(c)})
       if (!p.empty())
         return p;
     return up_problem(c);
@@ -190,6 +278,7 @@ namespace lamella::render
     RTCScene    handle   = nullptr;
     RTCGeometry geometry = nullptr;
     float      *vertices = nullptr; // Embree's vertex buffer, 3 floats each
+    std::vector<float> shading_normals; // corner_normals(): 9 per triangle
     std::vector<std::array<unsigned int, 3>> triangles;
     unsigned int n_vertices = 0;
     double       extent     = 0; // bounding-box diagonal
@@ -258,6 +347,7 @@ namespace lamella::render
       check("building the Embree scene");
       triangles  = mesh.triangles;
       n_vertices = mesh.vertices.size();
+      corner_normals(mesh, shading_normals);
     }
 
     // True if any coordinate changed (compared as the floats Embree holds).
@@ -291,6 +381,7 @@ namespace lamella::render
     {
       if (!copy_vertices(mesh))
         return; // a static mesh costs nothing
+      corner_normals(mesh, shading_normals);
       rtcUpdateGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0);
       rtcCommitGeometry(geometry);
       rtcCommitScene(handle);
@@ -315,13 +406,14 @@ namespace lamella::render
                       "Time steps between PNG images of the film in its interference "
                       "colours (ray cast, see doc/rendering.md); 0 = no images.");
     prm.declare_entry("Camera position", "0.15, -0.25, 0.12", point,
-                      "Where the pinhole camera is [m]; three numbers x, y, z.");
+                      "Where the camera is [m]; three numbers x, y, z.");
     prm.declare_entry("Camera target", "0, 0, 0", point,
                       "The point the camera looks at, at the image centre [m]; "
                       "must differ from the camera position.");
     prm.declare_entry("Up", "0, 0, 1", Patterns::List(Patterns::Double(), 3, 3),
-                      "World up: points to the top of the image and to the bright "
-                      "sky the film reflects. Not parallel to the view direction.");
+                      "World up: points to the top of the image, to the sky's zenith, "
+                      "the studio's ceiling and an environment map's top row. Not "
+                      "parallel to the view direction.");
     prm.declare_entry("Field of view", "35", Patterns::Double(),
                       "Vertical opening angle of the camera in degrees, between 0 "
                       "and 180 (exclusive).");
@@ -329,21 +421,42 @@ namespace lamella::render
                       "Image width in pixels, 1 to 8192.");
     prm.declare_entry("Height", "480", Patterns::Integer(),
                       "Image height in pixels, 1 to 8192.");
+    prm.declare_entry("Environment", "studio", Patterns::Anything(),
+                      "What the film reflects and what is seen through it and around "
+                      "it. 'studio': black surroundings, a dark floor and three soft "
+                      "rectangular area lights placed around the camera. 'sky': a grey "
+                      "sky brightening towards the zenith, reflected, in front of a "
+                      "uniform grey backdrop (Background). Or the path of an "
+                      "equirectangular Radiance .hdr map (relative to the working "
+                      "directory or to this file's folder), reflected and seen; its "
+                      "top row is Up, its middle column faces x.");
     prm.declare_entry("Background", "0.18", Patterns::Double(0, 1),
-                      "Grey level of the neutral backdrop seen through the film and "
-                      "around it, as linear radiance 0..1 (0.18 = mid grey, sRGB 118 "
-                      "of 255). Not affected by the exposure.");
+                      "The sky look's backdrop, seen through the film and around it, as "
+                      "linear grey radiance 0..1 (0.18 = mid grey, sRGB 118 of 255). "
+                      "Not affected by the exposure; the other looks ignore it.");
     prm.declare_entry("Exposure", "1", Patterns::Double(0),
                       "Multiplier on the light the film reflects (its reflectance "
-                      "times the sky radiance, 0.25 below to 4 at the zenith), not on "
-                      "the backdrop or the light transmitted through the film. "
-                      "Above 1 makes the faint true colours stronger against the "
-                      "backdrop. Must be positive.");
-    prm.declare_entry("Anti-aliasing", "1", Patterns::Integer(),
-                      "Rays per pixel side, 1 to 8: N casts N x N rays on a regular "
-                      "grid inside each pixel and averages their light before the sRGB "
-                      "encoding, so silhouettes and facet edges are smooth (N^2 times "
-                      "the cost); 1: one ray through the pixel's centre.");
+                      "times the environment's radiance), not on the light seen through "
+                      "the film or around it. Above 1 makes the faint true colours "
+                      "stronger. Must be positive.");
+    prm.declare_entry("Samples per pixel", "4", Patterns::Integer(),
+                      "Rays a pixel, 1 to 1024, one in each of as many equal cells of "
+                      "the pixel at a random place (fixed seed: the same image every "
+                      "run), their light averaged before the sRGB encoding: smooth "
+                      "silhouettes and facet edges at that many times the cost. 1: one "
+                      "ray through the pixel's centre.");
+    prm.declare_entry("Anti-aliasing", "", Patterns::Anything(),
+                      "Replaced by Samples per pixel (N here was N x N rays on a "
+                      "regular grid: Samples per pixel = N^2 is the like). Setting it "
+                      "is an error that says so.");
+    prm.declare_entry("Aperture", "0", Patterns::Double(),
+                      "Radius of the camera's lens [m] for depth of field: points off "
+                      "the plane in focus are blurred (use several samples per pixel). "
+                      "0: a pinhole, everything sharp.");
+    prm.declare_entry("Focus distance", "0", Patterns::Double(),
+                      "Distance from the camera to the plane in focus [m], along the "
+                      "view direction; 0: the distance to the camera target. Only read "
+                      "with an aperture.");
     prm.leave_subsection();
   }
 
@@ -359,6 +472,8 @@ namespace lamella::render
     c.field_of_view_degrees = prm.get_double("Field of view");
     const long width  = prm.get_integer("Width");
     const long height = prm.get_integer("Height");
+    c.aperture       = prm.get_double("Aperture");
+    c.focus_distance = prm.get_double("Focus distance");
 
     if (!finite(c.position))
       prm.fail("Camera position", "not a finite point");
@@ -372,24 +487,56 @@ namespace lamella::render
       prm.fail("Width", size_problem(0));
     if (height <= 0 || height > long(max_pixels))
       prm.fail("Height", size_problem(0));
+    if (const std::string p = aperture_problem(c); !p.empty())
+      prm.fail("Aperture", p);
+    if (const std::string p = focus_problem(c); !p.empty())
+      prm.fail("Focus distance", p);
     c.width  = width;
     c.height = height;
     view     = c;
 
-    backdrop            = prm.get_double("Background");
     reflection_exposure = prm.get_positive("Exposure");
-    const long side     = prm.get_integer("Anti-aliasing");
-    if (side < 1 || side > long(max_anti_aliasing))
-      prm.fail("Anti-aliasing", "must be 1 to " + std::to_string(max_anti_aliasing) + " rays per pixel side");
-    rays_per_side = side;
+    if (!prm.get("Anti-aliasing").empty())
+      prm.fail("Anti-aliasing", "replaced by Images/Samples per pixel (stratified, jittered): "
+                                "set Samples per pixel = N^2 for N x N rays, and remove this entry");
+    const long rays = prm.get_integer("Samples per pixel");
+    if (rays < 1 || rays > long(max_samples_per_pixel))
+      prm.fail("Samples per pixel", "must be 1 to " + std::to_string(max_samples_per_pixel));
+    samples = rays;
+
+    const double      backdrop = prm.get_double("Background");
+    const std::string look     = prm.get("Environment");
+    if (look == "studio")
+      surroundings = Environment::studio();
+    else if (look == "sky")
+      surroundings = Environment::sky(backdrop);
+    else if (ending(look, 4) == ".hdr")
+      {
+        // Read now, so that a missing or broken map stops the run before
+        // it writes anything; not at all when there are no images.
+        if (image_interval > 0)
+          try
+            {
+              surroundings = Environment::map(read_hdr(prm.resolve_path(look)), look);
+            }
+          catch (const std::runtime_error &e)
+            {
+              prm.fail("Environment", e.what());
+            }
+      }
+    else if (ending(look, 4) == ".exr")
+      prm.fail("Environment", "OpenEXR maps are not read; convert it to a Radiance .hdr file "
+                              "(e.g. with ImageMagick: convert MAP.exr MAP.hdr)");
+    else
+      prm.fail("Environment", "expected 'studio', 'sky' or the path of a Radiance .hdr file");
   }
 
-  void FilmRenderer::set_anti_aliasing(unsigned int side)
+  void FilmRenderer::set_samples_per_pixel(unsigned int rays)
   {
-    if (side < 1 || side > max_anti_aliasing)
-      throw std::invalid_argument("FilmRenderer: anti-aliasing must be 1 to " +
-                                  std::to_string(max_anti_aliasing) + " rays per pixel side");
-    rays_per_side = side;
+    if (rays < 1 || rays > max_samples_per_pixel)
+      throw std::invalid_argument("FilmRenderer: the samples per pixel must be 1 to " +
+                                  std::to_string(max_samples_per_pixel));
+    samples = rays;
   }
 
   void FilmRenderer::set_camera(const Camera &camera)
@@ -397,13 +544,6 @@ namespace lamella::render
     if (const std::string p = camera_problem(camera); !p.empty())
       throw std::invalid_argument("FilmRenderer camera: " + p);
     view = camera;
-  }
-
-  void FilmRenderer::set_background(double linear_grey)
-  {
-    if (!(linear_grey >= 0.0 && linear_grey <= 1.0))
-      throw std::invalid_argument("FilmRenderer: the background must be in [0, 1]");
-    backdrop = linear_grey;
   }
 
   void FilmRenderer::set_exposure(double exposure)
@@ -450,19 +590,21 @@ namespace lamella::render
         reflectance_table(); // build it once, outside the threads
       }
 
-    const View   frame(view);
-    const double exposure = reflection_exposure;
-    const double grey     = backdrop;
-    const RTCScene handle = empty ? nullptr : scene->handle;
+    const View frame(view);
+    surroundings.orient(frame.forward, frame.world_up);
+    const Environment &world    = surroundings;
+    const double       exposure = reflection_exposure;
+    const RTCScene     handle   = empty ? nullptr : scene->handle;
+    const float       *normals  = empty ? nullptr : scene->shading_normals.data();
     // Past a hit, the next layer must start a little beyond it, or the
     // same film (or its neighbour across an edge) is found again.
     const double offset = empty ? 0.0 : 1e-6 * scene->extent;
 
-    const auto trace = [&](const Vector &direction) -> LinearRGB {
+    const auto trace = [&](const Vector &from, const Vector &direction) -> LinearRGB {
+      if (empty)
+        return world.beyond(direction);
       LinearRGB light{{0.0, 0.0, 0.0}};
       LinearRGB through{{1.0, 1.0, 1.0}};
-      if (empty)
-        return {{grey, grey, grey}};
 
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);
@@ -471,9 +613,9 @@ namespace lamella::render
       for (unsigned int layer = 0; layer < max_layers; ++layer)
         {
           RTCRayHit hit;
-          hit.ray.org_x     = float(frame.origin[0]);
-          hit.ray.org_y     = float(frame.origin[1]);
-          hit.ray.org_z     = float(frame.origin[2]);
+          hit.ray.org_x     = float(from[0]);
+          hit.ray.org_y     = float(from[1]);
+          hit.ray.org_z     = float(from[2]);
           hit.ray.dir_x     = float(direction[0]);
           hit.ray.dir_y     = float(direction[1]);
           hit.ray.dir_z     = float(direction[2]);
@@ -493,54 +635,60 @@ namespace lamella::render
           const double u = hit.hit.u, v = hit.hit.v;
           const double h = (1.0 - u - v) * thickness[tri[0]] + u * thickness[tri[1]] +
                            v * thickness[tri[2]];
-          Vector normal;
-          normal[0] = hit.hit.Ng_x;
-          normal[1] = hit.hit.Ng_y;
-          normal[2] = hit.hit.Ng_z;
+          // The smooth normal (corner normals interpolated like the
+          // thickness) gives the incidence angle and the mirror direction.
+          const float *corner = normals + 9 * std::size_t(hit.hit.primID);
+          Vector       normal;
+          for (unsigned int d = 0; d < 3; ++d)
+            normal[d] = (1.0 - u - v) * corner[d] + u * corner[3 + d] + v * corner[6 + d];
           const double length = normal.norm();
           if (length > 0.0)
             {
               normal /= length;
-              const double along     = direction * normal;
-              const Vector mirror    = direction - 2.0 * along * normal;
-              const double sky       = environment::radiance(mirror, frame.sky_up);
+              const double    along  = direction * normal;
+              const Vector    mirror = direction - 2.0 * along * normal;
+              const LinearRGB seen   = world.reflected(mirror);
               const LinearRGB r      = film_reflectance(h, std::abs(along));
               for (unsigned int k = 0; k < 3; ++k)
                 {
-                  light[k] += through[k] * exposure * r[k] * sky;
+                  light[k] += through[k] * exposure * r[k] * seen[k];
                   through[k] *= 1.0 - r[k];
                 }
             }
           const double t = hit.ray.tfar;
           tnear          = float(t + offset + 1e-6 * t);
         }
+      const LinearRGB behind = world.beyond(direction);
       for (unsigned int k = 0; k < 3; ++k)
-        light[k] += through[k] * grey;
+        light[k] += through[k] * behind[k];
       return light;
     };
 
-    const unsigned int width = view.width, height = view.height, side = rays_per_side;
+    const unsigned int width = view.width, height = view.height;
+    const PixelSamples pattern(samples);
     dealii::parallel::apply_to_subranges(
       0u, height,
       [&](const unsigned int first_row, const unsigned int end_row) {
+        std::vector<PixelSamples::Point> on_pixel, on_lens;
         for (unsigned int y = first_row; y < end_row; ++y)
           for (unsigned int x = 0; x < width; ++x)
             {
-              // The mean light of side x side rays at the centres of a
-              // regular grid of sub-pixels, in linear light: the pixel's
+              // The mean light of the pixel's rays, in linear light: its
               // average radiance, encoded once.
+              pattern.pixel(x, y, on_pixel, on_lens);
               LinearRGB c{{0.0, 0.0, 0.0}};
-              for (unsigned int j = 0; j < side; ++j)
-                for (unsigned int i = 0; i < side; ++i)
-                  {
-                    const LinearRGB ray = trace(frame.direction(x + (i + 0.5) / side, y + (j + 0.5) / side,
-                                                                width, height));
-                    for (unsigned int k = 0; k < 3; ++k)
-                      c[k] += ray[k] / (side * side);
-                  }
+              for (unsigned int k = 0; k < on_pixel.size(); ++k)
+                {
+                  Vector from, direction;
+                  frame.lens_ray(frame.direction(x + on_pixel[k][0], y + on_pixel[k][1], width, height),
+                                 on_lens[k], from, direction);
+                  const LinearRGB ray = trace(from, direction);
+                  for (unsigned int i = 0; i < 3; ++i)
+                    c[i] += ray[i];
+                }
               unsigned char *pixel = picture.at(x, y);
-              for (unsigned int k = 0; k < 3; ++k)
-                pixel[k] = srgb_byte(c[k]);
+              for (unsigned int i = 0; i < 3; ++i)
+                pixel[i] = srgb_byte(c[i] / on_pixel.size());
             }
       },
       4);

@@ -3,26 +3,30 @@
 // Images of the film in its true interference colours, ray cast with
 // Embree. Light model, parameters and limits: doc/rendering.md.
 //
-// Every pixel casts one ray from the camera. Each film layer it crosses
-// (the front and back of a bubble, bubbles behind bubbles) reflects the
-// environment in the mirror direction with the film's reflectance
-// R(thickness, angle) per linear RGB channel and passes on 1 - R (the film
-// absorbs nothing); what gets through the last layer shows the backdrop:
+// Every pixel casts Samples per pixel rays from the camera (stratified
+// over the pixel and, with an aperture, over the lens). Each film layer a
+// ray crosses (the front and back of a bubble, bubbles behind bubbles)
+// reflects the environment in the mirror direction with the film's
+// reflectance R(thickness, angle) per linear RGB channel and passes on
+// 1 - R (the film absorbs nothing); what gets through the last layer sees
+// the environment beyond (lamella/render/environment.h):
 //
-//   pixel = sum_k T_k * exposure * R_k * L(mirror_k) + T_n * background,
+//   ray = sum_k T_k * exposure * R_k * L(mirror_k) + T_n * L_beyond(direction),
 //   T_0 = 1,  T_{k+1} = T_k * (1 - R_k),
 //
-// in linear light, sRGB-encoded at the end.
+// in linear light; a pixel is its rays' mean, sRGB-encoded at the end.
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <lamella/render/environment.h>
 #include <lamella/render/png_image.h>
 
 #include <array>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lamella
@@ -37,31 +41,22 @@ namespace lamella::render
   {
     dealii::Point<3>     position{0.15, -0.25, 0.12};
     dealii::Point<3>     target{0.0, 0.0, 0.0};
-    /// World up: tilts the image and orients the sky. Need not be
+    /// World up: tilts the image and orients the environment. Need not be
     /// orthogonal to the view direction, only not parallel to it.
     dealii::Tensor<1, 3> up{{0.0, 0.0, 1.0}};
     /// Vertical, in degrees, in (0, 180).
     double               field_of_view_degrees = 35;
     unsigned int         width  = 640;
     unsigned int         height = 480;
+    /// Radius of the lens [m]; 0 = a pinhole, everything sharp.
+    double               aperture = 0;
+    /// Distance from the camera to the plane in focus [m], along the view
+    /// direction; 0 = the distance to the target.
+    double               focus_distance = 0;
   };
 
   /// Why @p camera cannot make an image ("" if it can).
   std::string camera_problem(const Camera &camera);
-
-  using LinearRGB = std::array<double, 3>;
-
-  /// Radiance of the environment the film reflects, linear and neutral
-  /// (the same in R, G and B): a sky brightening smoothly from the ground
-  /// (straight down) to the zenith,
-  ///   L = ground + (zenith - ground) * ((1 + s) / 2)^2,  s = direction . up,
-  /// so the horizon has ground + (zenith - ground) / 4. Both vectors unit.
-  namespace environment
-  {
-    constexpr double zenith = 4.0;
-    constexpr double ground = 0.25;
-    double radiance(const dealii::Tensor<1, 3> &direction, const dealii::Tensor<1, 3> &up);
-  } // namespace environment
 
   /// The film's reflectance in linear sRGB (per channel, D65 white = 1):
   /// the colour of lamella::render::InterferenceColourTable built with
@@ -81,8 +76,8 @@ namespace lamella::render
     /// Film layers a ray crosses at most; the light left after the last one
     /// is taken to see the backdrop.
     static constexpr unsigned int max_layers = 16;
-    /// Rays per pixel side at most (64 rays a pixel).
-    static constexpr unsigned int max_anti_aliasing = 8;
+    /// Rays a pixel at most.
+    static constexpr unsigned int max_samples_per_pixel = 1024;
 
     struct Statistics
     {
@@ -105,19 +100,20 @@ namespace lamella::render
     /// Time steps between images; 0 = no images.
     unsigned int interval() const { return image_interval; }
     const Camera &camera() const { return view; }
-    /// Linear grey radiance of the backdrop behind the film.
-    double background() const { return backdrop; }
-    /// Multiplier on the light the film reflects (not on the backdrop).
+    /// What the film reflects and what is seen through it (default: studio).
+    const Environment &environment() const { return surroundings; }
+    /// Multiplier on the light the film reflects (not on the light seen
+    /// through the film or around it).
     double exposure() const { return reflection_exposure; }
-    /// Rays per pixel side: N x N rays on a regular grid inside each pixel,
-    /// their light averaged before encoding; 1 = one through the centre.
-    unsigned int anti_aliasing() const { return rays_per_side; }
+    /// Rays a pixel: stratified and jittered over the pixel (one: through
+    /// its centre), their light averaged before the encoding.
+    unsigned int samples_per_pixel() const { return samples; }
 
     /// Programmatic setup; throw std::invalid_argument on bad values.
     void set_camera(const Camera &camera);
-    void set_background(double linear_grey);
+    void set_environment(Environment environment) { surroundings = std::move(environment); }
     void set_exposure(double exposure);
-    void set_anti_aliasing(unsigned int rays_per_pixel_side);
+    void set_samples_per_pixel(unsigned int rays);
     void set_interval(unsigned int steps) { image_interval = steps; }
 
     /// The image of @p mesh with per-vertex film thickness @p thickness [m]
@@ -139,9 +135,9 @@ namespace lamella::render
 
     unsigned int image_interval = 0;
     Camera       view;
-    double       backdrop            = 0.18;
+    Environment  surroundings        = Environment::studio();
     double       reflection_exposure = 1.0;
-    unsigned int rays_per_side       = 1;
+    unsigned int samples             = 4;
 
     std::unique_ptr<Scene> scene;
     Statistics             stats;
