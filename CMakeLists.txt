@@ -86,7 +86,7 @@ deal_ii_setup_target(lamella)
 # Benchmarks: separate programs, not tests.
 foreach(bench wave_benchmark:lamella-benchmark flow_benchmark:lamella-flow-benchmark
               foam_benchmark:lamella-foam-benchmark motion_benchmark:lamella-motion-benchmark
-              remesh_benchmark:lamella-remesh-benchmark)
+              remesh_benchmark:lamella-remesh-benchmark render_benchmark:lamella-render-benchmark)
   string(REPLACE ":" ";" pair ${bench})
   list(GET pair 0 source)
   list(GET pair 1 target)

@@ -508,9 +508,9 @@ namespace
       {
         const PixelSamples pattern(n);
         std::vector<PixelSamples::Point> film, lens, again, again_lens, other, other_lens;
-        pattern.pixel(7, 3, film, lens);
-        pattern.pixel(7, 3, again, again_lens);
-        pattern.pixel(8, 3, other, other_lens);
+        pattern.pixel(7, 3, film, &lens);
+        pattern.pixel(7, 3, again, &again_lens);
+        pattern.pixel(8, 3, other, &other_lens);
         double area = 0;
         bool   inside = film.size() == n && lens.size() == n && film == again && lens == again_lens &&
                       (n == 1 || film != other);

@@ -30,9 +30,8 @@ namespace lamella::render
     // The interference table in true reflectance: FilmOptics::exposure = 1
     // makes its linear colour R itself (a white mirror is (1, 1, 1)), so
     // the clamp to [0, 1] inside the table only removes out-of-gamut
-    // negatives and never clips bright grazing reflections. The table only
-    // hands out sRGB-encoded colour, which decode_srgb() undoes exactly
-    // (both are double precision; nothing is quantised).
+    // negatives and never clips bright grazing reflections. Its linear()
+    // colour is what its sRGB colour encodes, without the encoding.
     const InterferenceColourTable &reflectance_table()
     {
       static const InterferenceColourTable table = [] {
@@ -154,12 +153,6 @@ namespace lamella::render
       // @p pinhole meets on the plane in focus.
       void lens_ray(const Vector &pinhole, const PixelSamples::Point &lens, Vector &from, Vector &direction) const
       {
-        if (lens_radius == 0.0)
-          {
-            from      = origin;
-            direction = pinhole;
-            return;
-          }
         const Vector sharp = origin + (focus / (pinhole * forward)) * pinhole;
         from               = origin + lens_radius * (lens[0] * right - lens[1] * down);
         direction          = (sharp - from) / (sharp - from).norm();
@@ -216,6 +209,46 @@ namespace lamella::render
           }
     }
 
+    // Every film a ray crosses, nearest first, from one traversal: Embree
+    // hands each intersection along the ray to collect_layer(), which keeps
+    // it and rejects it, so the traversal goes on to the next (instead of a
+    // new traversal from the camera per layer). Twice max_layers are kept,
+    // for the layers counted once (the same film twice at an edge).
+    constexpr unsigned int collected_layers = 2 * FilmRenderer::max_layers;
+
+    struct LayerHit
+    {
+      float        t, u, v;
+      unsigned int triangle;
+    };
+
+    struct LayerCollector
+    {
+      RTCIntersectContext context; // first: the filter gets a pointer to it
+      std::array<LayerHit, collected_layers> hits;
+      unsigned int n = 0;
+    };
+
+    void collect_layer(const RTCFilterFunctionNArguments *args)
+    {
+      auto *layers = reinterpret_cast<LayerCollector *>(const_cast<RTCIntersectContext *>(args->context));
+      for (unsigned int i = 0; i < args->N; ++i)
+        {
+          if (args->valid[i] == 0)
+            continue;
+          args->valid[i] = 0;
+          const LayerHit hit{RTCRayN_tfar(args->ray, args->N, i), RTCHitN_u(args->hit, args->N, i),
+                             RTCHitN_v(args->hit, args->N, i), RTCHitN_primID(args->hit, args->N, i)};
+          if (layers->n == collected_layers && !(hit.t < layers->hits[collected_layers - 1].t))
+            continue;
+          unsigned int k = std::min(layers->n, collected_layers - 1);
+          for (; k > 0 && layers->hits[k - 1].t > hit.t; --k)
+            layers->hits[k] = layers->hits[k - 1];
+          layers->hits[k] = hit;
+          layers->n       = std::min(layers->n + 1, collected_layers);
+        }
+    }
+
     void embree_error(void *user, RTCError code, const char *message)
     {
       auto *first = static_cast<std::string *>(user);
@@ -257,8 +290,7 @@ namespace lamella::render
   {
     const double d = thickness_m > 0.0 ? thickness_m : 0.0; // also NaN -> 0
     const double c = cos_theta >= 0.0 ? std::min(cos_theta, 1.0) : 0.0;
-    const SRGB   s = reflectance_table()(d, c);
-    return {{decode_srgb(s.r), decode_srgb(s.g), decode_srgb(s.b)}};
+    return reflectance_table().linear(d, c);
   }
 
   std::string camera_problem(const Camera &c)
@@ -341,6 +373,7 @@ namespace lamella::render
         for (unsigned int k = 0; k < 3; ++k)
           index[3 * t + k] = mesh.triangles[t][k];
       copy_vertices(mesh);
+      rtcSetGeometryIntersectFilterFunction(geometry, collect_layer);
       rtcCommitGeometry(geometry);
       rtcAttachGeometry(handle, geometry);
       rtcCommitScene(handle);
@@ -596,8 +629,6 @@ namespace lamella::render
     const double       exposure = reflection_exposure;
     const RTCScene     handle   = empty ? nullptr : scene->handle;
     const float       *normals  = empty ? nullptr : scene->shading_normals.data();
-    // Past a hit, the next layer must start a little beyond it, or the
-    // same film (or its neighbour across an edge) is found again.
     const double offset = empty ? 0.0 : 1e-6 * scene->extent;
 
     const auto trace = [&](const Vector &from, const Vector &direction) -> LinearRGB {
@@ -606,38 +637,41 @@ namespace lamella::render
       LinearRGB light{{0.0, 0.0, 0.0}};
       LinearRGB through{{1.0, 1.0, 1.0}};
 
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT; // neighbouring primary rays
-      float tnear = 0.0f;
-      for (unsigned int layer = 0; layer < max_layers; ++layer)
-        {
-          RTCRayHit hit;
-          hit.ray.org_x     = float(from[0]);
-          hit.ray.org_y     = float(from[1]);
-          hit.ray.org_z     = float(from[2]);
-          hit.ray.dir_x     = float(direction[0]);
-          hit.ray.dir_y     = float(direction[1]);
-          hit.ray.dir_z     = float(direction[2]);
-          hit.ray.tnear     = tnear;
-          hit.ray.tfar      = std::numeric_limits<float>::infinity();
-          hit.ray.time      = 0.0f;
-          hit.ray.mask      = ~0u;
-          hit.ray.id        = 0;
-          hit.ray.flags     = 0;
-          hit.hit.geomID    = RTC_INVALID_GEOMETRY_ID;
-          hit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-          rtcIntersect1(handle, &context, &hit);
-          if (hit.hit.geomID == RTC_INVALID_GEOMETRY_ID)
-            break;
+      LayerCollector layers;
+      rtcInitIntersectContext(&layers.context);
+      layers.context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT; // neighbouring primary rays
+      RTCRayHit hit;
+      hit.ray.org_x     = float(from[0]);
+      hit.ray.org_y     = float(from[1]);
+      hit.ray.org_z     = float(from[2]);
+      hit.ray.dir_x     = float(direction[0]);
+      hit.ray.dir_y     = float(direction[1]);
+      hit.ray.dir_z     = float(direction[2]);
+      hit.ray.tnear     = 0.0f;
+      hit.ray.tfar      = std::numeric_limits<float>::infinity();
+      hit.ray.time      = 0.0f;
+      hit.ray.mask      = ~0u;
+      hit.ray.id        = 0;
+      hit.ray.flags     = 0;
+      hit.hit.geomID    = RTC_INVALID_GEOMETRY_ID;
+      hit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(handle, &layers.context, &hit);
 
-          const auto  &tri = mesh.triangles[hit.hit.primID];
-          const double u = hit.hit.u, v = hit.hit.v;
+      float        next = 0.0f; // where the next layer may start
+      unsigned int used = 0;
+      for (unsigned int k = 0; k < layers.n && used < max_layers; ++k)
+        {
+          const LayerHit &layer = layers.hits[k];
+          if (layer.t < next)
+            continue;
+          ++used;
+          const auto  &tri = mesh.triangles[layer.triangle];
+          const double u = layer.u, v = layer.v;
           const double h = (1.0 - u - v) * thickness[tri[0]] + u * thickness[tri[1]] +
                            v * thickness[tri[2]];
           // The smooth normal (corner normals interpolated like the
           // thickness) gives the incidence angle and the mirror direction.
-          const float *corner = normals + 9 * std::size_t(hit.hit.primID);
+          const float *corner = normals + 9 * std::size_t(layer.triangle);
           Vector       normal;
           for (unsigned int d = 0; d < 3; ++d)
             normal[d] = (1.0 - u - v) * corner[d] + u * corner[3 + d] + v * corner[6 + d];
@@ -649,14 +683,16 @@ namespace lamella::render
               const Vector    mirror = direction - 2.0 * along * normal;
               const LinearRGB seen   = world.reflected(mirror);
               const LinearRGB r      = film_reflectance(h, std::abs(along));
-              for (unsigned int k = 0; k < 3; ++k)
+              for (unsigned int i = 0; i < 3; ++i)
                 {
-                  light[k] += through[k] * exposure * r[k] * seen[k];
-                  through[k] *= 1.0 - r[k];
+                  light[i] += through[i] * exposure * r[i] * seen[i];
+                  through[i] *= 1.0 - r[i];
                 }
             }
-          const double t = hit.ray.tfar;
-          tnear          = float(t + offset + 1e-6 * t);
+          // Past a hit, the next layer must start a little beyond it, or
+          // the same film (or its neighbour across an edge) counts twice.
+          const double t = layer.t;
+          next           = float(t + offset + 1e-6 * t);
         }
       const LinearRGB behind = world.beyond(direction);
       for (unsigned int k = 0; k < 3; ++k)
@@ -666,6 +702,7 @@ namespace lamella::render
 
     const unsigned int width = view.width, height = view.height;
     const PixelSamples pattern(samples);
+    const bool         lens = frame.lens_radius > 0.0;
     dealii::parallel::apply_to_subranges(
       0u, height,
       [&](const unsigned int first_row, const unsigned int end_row) {
@@ -675,13 +712,19 @@ namespace lamella::render
             {
               // The mean light of the pixel's rays, in linear light: its
               // average radiance, encoded once.
-              pattern.pixel(x, y, on_pixel, on_lens);
+              pattern.pixel(x, y, on_pixel, lens ? &on_lens : nullptr);
               LinearRGB c{{0.0, 0.0, 0.0}};
               for (unsigned int k = 0; k < on_pixel.size(); ++k)
                 {
                   Vector from, direction;
-                  frame.lens_ray(frame.direction(x + on_pixel[k][0], y + on_pixel[k][1], width, height),
-                                 on_lens[k], from, direction);
+                  const Vector pinhole = frame.direction(x + on_pixel[k][0], y + on_pixel[k][1], width, height);
+                  if (lens)
+                    frame.lens_ray(pinhole, on_lens[k], from, direction);
+                  else
+                    {
+                      from      = frame.origin;
+                      direction = pinhole;
+                    }
                   const LinearRGB ray = trace(from, direction);
                   for (unsigned int i = 0; i < 3; ++i)
                     c[i] += ray[i];

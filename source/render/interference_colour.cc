@@ -204,7 +204,8 @@ namespace lamella::render
     return colours[std::size_t(angle_index) * n_thickness + thickness_index];
   }
 
-  SRGB InterferenceColourTable::operator()(double thickness_m, double cos_theta) const
+  InterferenceColourTable::LinearRGB InterferenceColourTable::interpolate(double thickness_m,
+                                                                          double cos_theta) const
   {
     const auto bracket = [](double position, unsigned count) {
       const unsigned k = std::min(unsigned(position), count - 2);
@@ -218,9 +219,22 @@ namespace lamella::render
     const double equivalent = std::clamp(thickness_m * cos_refracted(c), 0.0, max_thickness);
     const auto [i, fi]      = bracket(equivalent / max_thickness * double(n_thickness - 1), n_thickness);
     if (n_angles == 1)
-      return clamp_and_encode(mix(at(i, 0), at(i + 1, 0), fi));
+      return mix(at(i, 0), at(i + 1, 0), fi);
 
     const auto [j, fj] = bracket(c * double(n_angles - 1), n_angles);
-    return clamp_and_encode(mix(mix(at(i, j), at(i + 1, j), fi), mix(at(i, j + 1), at(i + 1, j + 1), fi), fj));
+    return mix(mix(at(i, j), at(i + 1, j), fi), mix(at(i, j + 1), at(i + 1, j + 1), fi), fj);
+  }
+
+  SRGB InterferenceColourTable::operator()(double thickness_m, double cos_theta) const
+  {
+    return clamp_and_encode(interpolate(thickness_m, cos_theta));
+  }
+
+  InterferenceColourTable::LinearRGB InterferenceColourTable::linear(double thickness_m, double cos_theta) const
+  {
+    LinearRGB c = interpolate(thickness_m, cos_theta);
+    for (double &channel : c)
+      channel = std::clamp(channel, 0.0, 1.0);
+    return c;
   }
 } // namespace lamella::render

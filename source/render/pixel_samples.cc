@@ -98,12 +98,11 @@ namespace lamella::render
   } // namespace
 
   void PixelSamples::pixel(unsigned int x, unsigned int y, std::vector<Point> &film,
-                           std::vector<Point> &lens) const
+                           std::vector<Point> *lens) const
   {
     thread_local std::vector<unsigned int> band, strip, order;
     SampleStream random(seed ^ ((std::uint64_t(y) << 32) | x));
     film.resize(n_samples);
-    lens.resize(n_samples);
     if (n_samples == 1)
       film[0] = {{0.5, 0.5}};
     else
@@ -141,11 +140,14 @@ namespace lamella::render
       }
     // The lens: the same strata in a random order, each jittered, mapped to
     // the disk.
+    if (!lens)
+      return;
+    lens->resize(n_samples);
     shuffle(random, n_samples, order);
     for (unsigned int k = 0; k < n_samples; ++k)
       {
         const auto &c = cells[order[k]].box;
-        lens[k]       = to_disk({{c[0] + c[2] * random.uniform(), c[1] + c[3] * random.uniform()}});
+        (*lens)[k]    = to_disk({{c[0] + c[2] * random.uniform(), c[1] + c[3] * random.uniform()}});
       }
   }
 } // namespace lamella::render

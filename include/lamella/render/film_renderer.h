@@ -60,7 +60,7 @@ namespace lamella::render
 
   /// The film's reflectance in linear sRGB (per channel, D65 white = 1):
   /// the colour of lamella::render::InterferenceColourTable built with
-  /// exposure 1, decoded from sRGB. Thickness [m] (negative or NaN read as
+  /// exposure 1, before its sRGB encoding. Thickness [m] (negative or NaN read as
   /// 0), cos_theta of the incidence angle. Built on first use (~1 s).
   LinearRGB film_reflectance(double thickness_m, double cos_theta);
 

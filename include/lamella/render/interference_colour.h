@@ -101,7 +101,13 @@ namespace lamella::render
 
     SRGB operator()(double thickness_m, double cos_theta = 1.0) const;
 
+    /// The same colour before the sRGB encoding: linear sRGB clamped to
+    /// [0, 1] (the renderer's reflectance, without a pow per channel).
+    LinearRGB linear(double thickness_m, double cos_theta = 1.0) const;
+
   private:
+    /// Interpolated exposed linear sRGB, before clamping.
+    LinearRGB interpolate(double thickness_m, double cos_theta) const;
     double cos_refracted(double cos_theta) const;
     const LinearRGB &at(unsigned thickness_index, unsigned angle_index) const;
 

@@ -31,10 +31,11 @@ namespace lamella::render
     unsigned int size() const { return n_samples; }
 
     /// The samples of pixel (x, y): @p film, points in [0, 1)^2 of the
-    /// pixel (n = 1: its centre); @p lens, points in the unit disk, one in
-    /// each stratum too but in a random order (so the pixel and lens
-    /// positions are not correlated), mapped to the disk preserving area.
-    void pixel(unsigned int x, unsigned int y, std::vector<Point> &film, std::vector<Point> &lens) const;
+    /// pixel (n = 1: its centre); @p lens (if not null), points in the unit
+    /// disk, one in each stratum too but in a random order (so the pixel
+    /// and lens positions are not correlated), mapped to the disk
+    /// preserving area.
+    void pixel(unsigned int x, unsigned int y, std::vector<Point> &film, std::vector<Point> *lens = nullptr) const;
 
     /// Cell k's corner and size, for the tests.
     std::array<double, 4> cell(unsigned int k) const;
