@@ -157,6 +157,54 @@ end"
 expect_error "constant that is no name" 1 "constant_name.prm:9: Initial conditions/Function constants = 'h0=500, e-1=20': 'e-1' is no name for a constant" \
   "$work/constant_name.prm"
 
+# Environment maps: a missing, broken or unsupported file stops the run in
+# one line naming the file's line, the entry and the problem, before anything
+# is written; a map beside the scene is found from any working directory.
+scene "$work/missing_map.prm" "subsection Images
+  set Interval    = 1
+  set Environment = $work/missing.hdr
+end"
+expect_error "missing environment map" 1 \
+  "missing_map.prm:10: Images/Environment = '$work/missing.hdr': cannot read HDR file '$work/missing.hdr': No such file or directory" \
+  "$work/missing_map.prm"
+printf 'P6\n2 1\n255\n' > "$work/not_hdr.hdr"
+scene "$work/broken_map.prm" "subsection Images
+  set Interval    = 1
+  set Environment = $work/not_hdr.hdr
+end"
+expect_error "broken environment map" 1 "broken_map.prm:10: Images/Environment = '$work/not_hdr.hdr': cannot read HDR file '$work/not_hdr.hdr': not a Radiance HDR file" \
+  "$work/broken_map.prm"
+scene "$work/exr_map.prm" "subsection Images
+  set Interval    = 1
+  set Environment = sunset.exr
+end"
+expect_error "OpenEXR environment map" 1 "exr_map.prm:10: Images/Environment = 'sunset.exr': OpenEXR maps are not read" \
+  "$work/exr_map.prm"
+mkdir -p "$work/map_scene" "$work/elsewhere"
+# 2 x 1 pixels, flat RGBE: (1, 0.5, 0.25) and (0.25, 0.5, 1).
+printf '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 2\n\200\100\040\201\040\100\200\201' > "$work/map_scene/tiny.hdr"
+cat > "$work/map_scene/mapped.prm" <<PRM
+subsection Simulation
+  set Time step = 0.01
+  set End time  = 0.01
+end
+subsection Output
+  set Directory = $work/out-mapped
+  set Formats   =
+end
+subsection Images
+  set Interval    = 1
+  set Width       = 32
+  set Height      = 24
+  set Environment = tiny.hdr
+end
+PRM
+(cd "$work/elsewhere" && "$lamella" ../map_scene/mapped.prm > "$work/out" 2> "$work/err")
+rc=$?
+[ $rc -eq 0 ] && [ "$(ls "$work/out-mapped/scene_images" | wc -l)" -eq 2 ] \
+  && pass "a map beside the scene, named relative to it, is read from another folder: 2 images" \
+  || { fail "mapped scene: exit $rc"; cat "$work/err"; }
+
 scene "$work/unbalanced.prm" "subsection Physics
   set Density = 1000"
 expect_error "missing 'end'" 1 "unbalanced.prm" "$work/unbalanced.prm"
@@ -168,7 +216,8 @@ expect_error "override with a bad value" 1 "Density" "$work/good.prm" -s "Physic
 expect_error "malformed override" 1 "Section/Entry=value" "$work/good.prm" -s "Physics"
 expect_error "unknown option" 1 "--frobnicate" --frobnicate
 for f in bad_value unknown range nomesh brokenmesh expr negative unbalanced thickness_inf rate_nan \
-         velocity_inf force_inf transport_nan analytic_inf constant_inf override_nan; do
+         velocity_inf force_inf transport_nan analytic_inf constant_inf override_nan missing_map broken_map \
+         exr_map; do
   [ -e "$work/out-$f" ] && fail "bad input '$f' left an output folder"
 done
 
