@@ -128,6 +128,14 @@ run resumed -s "Simulation/End time=0.05" -s "Output/Checkpoint interval=5"
 "$lamella" --resume "$work/resumed" -s "Simulation/End time=0.1" > "$work/resumed.out" 2> "$work/resumed.err"
 expect_movie "resumed at step 5 of 10" "$work/resumed/scene.mp4" 11 1.100000
 
+# --- WebM beside the MP4: VP9, the same frames ------------------------------------
+run webm -s "Images/Movie formats=mp4, webm"
+expect_movie "mp4 of mp4, webm" "$work/webm/scene.mp4" 11 1.100000
+got=$(probe "$work/webm/scene.webm")
+[ "$got" = "vp9 66 50 yuv420p 11 1.100000" ] && pass "webm: ffprobe reads vp9 66x50 yuv420p, 11 frames, 1.1 s" \
+  || fail "webm: ffprobe reads '$got', want 'vp9 66 50 yuv420p 11 1.100000'"
+no_leftovers "webm" "$work/webm"
+
 # --- switched off ----------------------------------------------------------------
 run off -s "Images/Movie=false" -s "Output/Plots=false"
 [ $? -eq 0 ] && [ ! -e "$work/off/scene.mp4" ] && [ ! -e "$work/off/diagnostics.png" ] && [ ! -s "$work/off.err" ] \
@@ -146,6 +154,16 @@ without "$work/only_ffmpeg" gnuplot
 without "$work/bad_ffmpeg" ffmpeg
 printf '#!/bin/sh\necho "Unknown encoder libx264" >&2\nexit 1\n' > "$work/bad_ffmpeg/ffmpeg"
 chmod +x "$work/bad_ffmpeg/ffmpeg"
+# An ffmpeg built without libvpx-vp9 (a stand-in that refuses only it).
+without "$work/no_vp9" ffmpeg
+printf '#!/bin/sh\ncase "$*" in *libvpx-vp9*) echo "Unknown encoder libvpx-vp9" >&2; exit 1 ;; esac\nexec /usr/bin/ffmpeg "$@"\n' \
+  > "$work/no_vp9/ffmpeg"
+chmod +x "$work/no_vp9/ffmpeg"
+PATH=$work/no_vp9 run no_vp9 -s "Images/Movie formats=mp4, webm"
+one_warning $? no_vp9 "scene.webm not made: $work/no_vp9/ffmpeg failed (exit 1): Unknown encoder libvpx-vp9"
+[ -e "$work/no_vp9/scene.mp4" ] && [ ! -e "$work/no_vp9/scene.webm" ] \
+  && pass "no VP9 encoder: the MP4 made, no WebM" || fail "no VP9 encoder: $(ls "$work/no_vp9")"
+no_leftovers "no VP9 encoder" "$work/no_vp9"
 PATH=$work/only_gnuplot run no_ffmpeg
 one_warning $? no_ffmpeg "lamella: warning: no ffmpeg on PATH: $work/no_ffmpeg/scene.mp4 not made"
 [ ! -e "$work/no_ffmpeg/scene.mp4" ] && [ -e "$work/no_ffmpeg/diagnostics.png" ] \
@@ -179,6 +197,8 @@ expect_error "zero frame rate" "Images/Frames per second = '0': the frame rate m
   -s "Images/Frames per second=0"
 expect_error "negative playback speed" "Images/Playback speed = '-1'" -s "Images/Playback speed=-1"
 expect_error "unknown output format" "Formats" -s "Output/Formats=vtu, obj"
+expect_error "unknown movie format" "Movie formats" -s "Images/Movie formats=mp4, avi"
+expect_error "no movie format" "Images/Movie formats = '': name mp4, webm or both" -s "Images/Movie formats="
 expect_error "unknown PLY encoding" "PLY encoding" -s "Output/PLY encoding=hex"
 
 # --- the frames so far: a run broken down or interrupted ------------------------------

@@ -837,7 +837,8 @@ namespace lamella
     if (plots)
       warn(plot_diagnostics(output_directory + "/diagnostics.csv"));
     if (renderer.interval() > 0 && movie.enabled())
-      warn(movie.assemble(images, renderer.interval() * dt, output_directory + "/" + name + ".mp4"));
+      for (const std::string &format : movie.file_formats())
+        warn(movie.assemble(images, renderer.interval() * dt, output_directory + "/" + name + "." + format));
   }
 
   std::vector<std::string> Simulation::earlier_images() const

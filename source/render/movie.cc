@@ -19,9 +19,13 @@ namespace lamella::render
     prm.enter_subsection("Images");
     prm.declare_entry("Movie", "true", Patterns::Bool(),
                       "At the end of the run (also when it is interrupted or breaks "
-                      "down: the images so far) make NAME.mp4 in Output/Directory from "
-                      "the images, H.264 with Debian's ffmpeg; only when Interval > 0. "
-                      "Without ffmpeg on PATH the run says so in one line and goes on.");
+                      "down: the images so far) make NAME.mp4 (and NAME.webm, see Movie "
+                      "formats) in Output/Directory from the images, with Debian's "
+                      "ffmpeg; only when Interval > 0. Without ffmpeg on PATH, or without "
+                      "an encoder, the run says so in one line and goes on.");
+    prm.declare_entry("Movie formats", "mp4", Patterns::MultipleSelection("mp4|webm"),
+                      "The movie's files: mp4 (H.264, libx264) and/or webm (VP9, "
+                      "libvpx-vp9), comma-separated.");
     prm.declare_entry("Frames per second", "25", Patterns::Double(),
                       "Frame rate of the movie, > 0.");
     prm.declare_entry("Playback speed", "0", Patterns::Double(),
@@ -34,7 +38,10 @@ namespace lamella::render
   void Movie::parse_parameters(Parameters &prm)
   {
     Subsection s(prm, "Images");
-    wanted = prm.get_bool("Movie");
+    wanted  = prm.get_bool("Movie");
+    formats = prm.get_list("Movie formats");
+    if (wanted && formats.empty())
+      prm.fail("Movie formats", "name mp4, webm or both (Movie = false makes no movie)");
     fps    = prm.get_double("Frames per second");
     if (!(fps > 0) || !std::isfinite(fps))
       prm.fail("Frames per second", "the frame rate must be positive");
@@ -50,18 +57,20 @@ namespace lamella::render
   }
 
   std::string Movie::assemble(const std::vector<std::string> &images, double image_spacing,
-                              const std::string &mp4) const
+                              const std::string &movie_file) const
   {
+    // The container follows the file's ending: VP9 in WebM, else H.264 in MP4.
+    const bool webm = movie_file.size() >= 5 && movie_file.compare(movie_file.size() - 5, 5, ".webm") == 0;
     namespace fs = std::filesystem;
     if (images.empty())
-      return "no images: " + mp4 + " not made";
+      return "no images: " + movie_file + " not made";
     const std::string ffmpeg = find_program("ffmpeg");
     if (ffmpeg.empty())
-      return "no ffmpeg on PATH: " + mp4 + " not made (Images/Movie = false leaves it out)";
+      return "no ffmpeg on PATH: " + movie_file + " not made (Images/Movie = false leaves it out)";
 
     // ffmpeg reads numbered images without gaps; the run's are numbered by
     // step, so they are linked as 0, 1, 2, ... into a folder of their own.
-    const std::string tmp   = mp4 + ".tmp";
+    const std::string tmp   = movie_file + ".tmp";
     const fs::path    links = tmp + ".frames";
     std::error_code   ec;
     fs::remove_all(links, ec);
@@ -75,7 +84,7 @@ namespace lamella::render
     if (ec)
       {
         fs::remove_all(links, ec);
-        return mp4 + " not made: cannot link its frames: " + ec.message();
+        return movie_file + " not made: cannot link its frames: " + ec.message();
       }
 
     // A film shorter than one frame would have none: it gets one.
@@ -85,21 +94,27 @@ namespace lamella::render
     // Resampled to the movie's rate by the fps filter (which holds the
     // last image for its own time too, so N images at rate r make
     // round(N fps / r) frames), padded to even sides (yuv420p halves them).
-    const std::vector<std::string> arguments = {
+    std::vector<std::string> arguments = {
       ffmpeg, "-nostdin", "-y", "-loglevel", "error", "-framerate", in_rate.str(),
       "-i", (links / "%06d.png").string(),
       "-vf", "fps=" + out_rate.str() + ",pad=ceil(iw/2)*2:ceil(ih/2)*2",
-      "-c:v", "libx264", "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", tmp};
+      "-pix_fmt", "yuv420p"};
+    std::vector<std::string> codec = {"-c:v", "libx264", "-movflags", "+faststart", "-f", "mp4", tmp};
+    // VP9 at constant quality (-b:v 0 -crf 32), its faster "good" settings.
+    if (webm)
+      codec = {"-c:v", "libvpx-vp9", "-b:v", "0", "-crf", "32", "-deadline", "good", "-cpu-used", "4",
+               "-row-mt", "1", "-f", "webm", tmp};
+    arguments.insert(arguments.end(), codec.begin(), codec.end());
     const auto result = run_program(arguments, tmp + ".log");
     fs::remove_all(links, ec);
     if (!result.ok)
       {
         std::remove(tmp.c_str());
-        return mp4 + " not made: " + result.problem;
+        return movie_file + " not made: " + result.problem;
       }
     try
       {
-        rename_into_place(tmp, mp4);
+        rename_into_place(tmp, movie_file);
       }
     catch (const OutputError &e)
       {
