@@ -5,7 +5,7 @@
 # The mesh readers' replays are built on the debug twin (deal.II's
 # assertions on, and in a normal build AddressSanitizer and UBSan too); the
 # parameter file's needs the whole library.
-set(LAMELLA_FUZZ_HARNESSES obj gmsh parameters face_labels)
+set(LAMELLA_FUZZ_HARNESSES obj gmsh parameters face_labels hdr)
 set(LAMELLA_FUZZ_MESH_HARNESSES obj gmsh face_labels)
 
 foreach(harness ${LAMELLA_FUZZ_HARNESSES})

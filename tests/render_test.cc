@@ -659,6 +659,16 @@ namespace
       }
     check("8 x 4 map read exactly from flat, run-length and bottom-up files", exact,
           text(read[1].at(1, 0)[0]) + ", " + text(read[1].at(5, 0)[2]));
+    // The old scheme: (1, 1, 1, n) repeats the previous pixel n times; the
+    // header's EXPOSURE divides.
+    const std::string old_bytes = std::string("#?RGBE\nEXPOSURE=2\n\n-Y 1 +X 6\n") +
+                                  std::string{char(128), char(64), char(32), char(129), 1, 1, 1, 5};
+    const HdrImage old = parse_hdr(old_bytes, "old scheme");
+    bool           repeated = old.width == 6 && old.height == 1;
+    for (unsigned int x = 0; repeated && x < 6; ++x)
+      repeated = old.at(x, 0)[0] == 0.5f && old.at(x, 0)[1] == 0.25f && old.at(x, 0)[2] == 0.125f;
+    check("the old run-length scheme repeats the previous pixel; EXPOSURE = 2 halves the values", repeated,
+          text(old.at(5, 0)[0]) + ", " + text(old.at(5, 0)[1]) + ", " + text(old.at(5, 0)[2]));
 
     const std::string cut = results_dir() + "/render_map_truncated.hdr";
     const std::string bytes = map_file_bytes(true, false);
