@@ -41,7 +41,8 @@ PRM
 "$lamella" --print-parameters > "$work/all.prm" && pass "--print-parameters exits 0" || fail "--print-parameters"
 for entry in "Time step" "Stages" "Flow tension" "Source" "Refinement level" "File name" \
              "Function constants" "Integrator" "Mass matrix" "Fixed-thickness wires" \
-             "Check stability limit" "Method" "Formats" "Diagnostics interval"; do
+             "Check stability limit" "Method" "Formats" "Diagnostics interval" "Environment" \
+             "Samples per pixel" "Aperture" "Movie formats"; do
   grep -q "set $entry *=" "$work/all.prm" || fail "--print-parameters lacks '$entry'"
 done
 # The listing is itself a valid scene: every printed default parses.

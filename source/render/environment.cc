@@ -100,14 +100,19 @@ namespace lamella::render
 
     // The studio, arranged around the camera: a large key light behind it
     // and above to its left (every film facing the camera mirrors it), a
-    // tall fill light on its right, and a long strip above and behind the
-    // films that the tops of bubbles catch.
+    // tall fill light on its right, and a wide strip high up beyond the
+    // films (48 degrees above the horizon, ahead of the camera) that the
+    // tops of bubbles and films seen from above catch, out of view of a
+    // camera looking level.
     studio_lights.clear();
     if (kind != Look::studio)
       return;
+    Direction ahead = forward - (forward * zenith) * zenith;
+    if (ahead.norm() < 1e-6) // looking straight down or up
+      ahead = above - (above * zenith) * zenith;
     studio_lights.push_back(area_light(back + 0.2 * above - 0.35 * right, right, 45, 40, key_radiance));
     studio_lights.push_back(area_light(right + 0.3 * back + 0.1 * above, back, 20, 35, fill_radiance));
-    studio_lights.push_back(area_light(zenith + 0.4 * forward, right, 45, 15, top_radiance));
+    studio_lights.push_back(area_light(zenith + 0.9 * unit(ahead), right, 60, 25, top_radiance));
   }
 
   double Environment::sky_radiance(const Direction &d, const Direction &up)

@@ -100,7 +100,8 @@ namespace lamella::render
       return "";
     }
 
-    // "studio", "sky", or what a map file's name ends with, in lower case.
+    // The last @p length characters of @p name in lower case ("" if it is
+    // shorter): how a map file's name ends.
     std::string ending(const std::string &name, std::size_t length)
     {
       std::string tail = name.size() >= length ? name.substr(name.size() - length) : "";

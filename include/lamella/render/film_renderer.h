@@ -60,8 +60,8 @@ namespace lamella::render
 
   /// The film's reflectance in linear sRGB (per channel, D65 white = 1):
   /// the colour of lamella::render::InterferenceColourTable built with
-  /// exposure 1, before its sRGB encoding. Thickness [m] (negative or NaN read as
-  /// 0), cos_theta of the incidence angle. Built on first use (~1 s).
+  /// exposure 1, before its sRGB encoding. Thickness [m] (negative or NaN
+  /// read as 0), cos_theta of the incidence angle. Built on first use (~1 s).
   LinearRGB film_reflectance(double thickness_m, double cos_theta);
 
   /// The sRGB transfer curve (IEC 61966-2-1) and its inverse, on [0, 1].
@@ -73,8 +73,8 @@ namespace lamella::render
   class FilmRenderer
   {
   public:
-    /// Film layers a ray crosses at most; the light left after the last one
-    /// is taken to see the backdrop.
+    /// Film layers a ray crosses at most (the nearest); the light left
+    /// after the last one sees the environment beyond.
     static constexpr unsigned int max_layers = 16;
     /// Rays a pixel at most.
     static constexpr unsigned int max_samples_per_pixel = 1024;
