@@ -779,12 +779,28 @@ namespace
             std::to_string(chroma_levels(byte)) + " levels of 255, in the sky " +
             std::to_string(chroma_levels(grey.at(50, 50))));
 
-    FilmRenderer wide; // default camera and size, no film: only the floor and the dark
-    const SurfaceMesh nothing;
-    const RgbImage    empty = wide.image(nothing, {});
-    const auto        brightest = *std::max_element(empty.pixels.begin(), empty.pixels.end());
-    check("studio: from the default camera no light is in view", brightest < 80,
-          "brightest byte " + std::to_string(brightest) + " < 80");
+    // No film: only the floor and the dark, whatever the camera, from the
+    // default one, one looking 11 degrees up (four_bubbles_t1.prm's, Up = y)
+    // and a level one with a 100-degree field of view.
+    Camera looking_up, wide_angle;
+    looking_up.position = dealii::Point<3>(0, -0.05, 0.25);
+    looking_up.up       = vec(0, 1, 0);
+    wide_angle.position = dealii::Point<3>(0, -0.3, 0);
+    wide_angle.field_of_view_degrees = 100;
+    std::string brightest;
+    bool        dark = true;
+    for (const Camera &c : {Camera(), looking_up, wide_angle})
+      {
+        FilmRenderer empty_studio;
+        empty_studio.set_camera(c);
+        empty_studio.set_samples_per_pixel(1);
+        const RgbImage empty = empty_studio.image(SurfaceMesh(), {});
+        const int      top   = *std::max_element(empty.pixels.begin(), empty.pixels.end());
+        brightest += std::to_string(top) + " ";
+        dark = dark && top < 80;
+      }
+    check("studio: no light is in view of the default, an upward-looking and a wide-angle camera", dark,
+          "brightest bytes " + brightest + "< 80");
   }
 
   // ------------------------------------------------------- depth of field

@@ -84,8 +84,9 @@ namespace lamella::render
     return e;
   }
 
-  void Environment::orient(const Direction &forward_in, const Direction &up)
+  void Environment::orient(const Direction &forward_in, const Direction &up, double view_radius_degrees)
   {
+    const double degree     = dealii::numbers::PI / 180.0;
     zenith                  = unit(up);
     const Direction forward = unit(forward_in);
     const Direction right   = unit(dealii::cross_product_3d(forward, zenith));
@@ -94,25 +95,30 @@ namespace lamella::render
 
     // The map: its middle column faces x (or y) laid horizontal.
     Direction axis;
-    axis[std::abs(zenith[0]) > std::cos(25.0 * dealii::numbers::PI / 180.0) ? 1 : 0] = 1.0;
+    axis[std::abs(zenith[0]) > std::cos(25.0 * degree) ? 1 : 0] = 1.0;
     front = unit(axis - (axis * zenith) * zenith);
     side  = dealii::cross_product_3d(zenith, front);
 
     // The studio, arranged around the camera: a large key light behind it
     // and above to its left (every film facing the camera mirrors it), a
     // tall fill light on its right, and a wide strip high up beyond the
-    // films (48 degrees above the horizon, ahead of the camera) that the
-    // tops of bubbles and films seen from above catch, out of view of a
-    // camera looking level.
+    // films that the tops of bubbles and films seen from above catch: 48
+    // degrees above the horizon, or higher (leaning back over the camera)
+    // until its lower edge is 5 degrees above the highest direction the
+    // camera sees.
     studio_lights.clear();
     if (kind != Look::studio)
       return;
     Direction ahead = forward - (forward * zenith) * zenith;
     if (ahead.norm() < 1e-6) // looking straight down or up
       ahead = above - (above * zenith) * zenith;
+    ahead                  = unit(ahead);
+    const double elevation = std::asin(std::clamp(forward * zenith, -1.0, 1.0)) / degree;
+    const double strip     = std::max(48.0, elevation + view_radius_degrees + 25.0 + 5.0) * degree;
     studio_lights.push_back(area_light(back + 0.2 * above - 0.35 * right, right, 45, 40, key_radiance));
     studio_lights.push_back(area_light(right + 0.3 * back + 0.1 * above, back, 20, 35, fill_radiance));
-    studio_lights.push_back(area_light(zenith + 0.9 * unit(ahead), right, 60, 25, top_radiance));
+    studio_lights.push_back(
+      area_light(std::cos(strip) * ahead + std::sin(strip) * zenith, right, 60, 25, top_radiance));
   }
 
   double Environment::sky_radiance(const Direction &d, const Direction &up)

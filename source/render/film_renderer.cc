@@ -625,7 +625,8 @@ namespace lamella::render
       }
 
     const View frame(view);
-    surroundings.orient(frame.forward, frame.world_up);
+    surroundings.orient(frame.forward, frame.world_up,
+                        std::atan(std::hypot(frame.half_width, frame.half_height)) * 180.0 / dealii::numbers::PI);
     const Environment &world    = surroundings;
     const double       exposure = reflection_exposure;
     const RTCScene     handle   = empty ? nullptr : scene->handle;

@@ -78,11 +78,14 @@ namespace lamella::render
     double             backdrop() const { return grey; }
 
     /// Turns the surroundings to a camera looking along @p forward with
-    /// world up @p up (unit, not parallel): the studio's lights hang around
-    /// the camera, the floor is below; the sky's zenith and the map's top
-    /// row are up, the map's middle column faces the world's x axis (y when
-    /// up is within 25 degrees of x) turned to the horizontal.
-    void orient(const dealii::Tensor<1, 3> &forward, const dealii::Tensor<1, 3> &up);
+    /// world up @p up (not parallel) that sees directions up to
+    /// @p view_radius_degrees from its axis (the image's corners): the
+    /// studio's lights hang around the camera, out of its view, the floor
+    /// is below; the sky's zenith and the map's top row are up, the map's
+    /// middle column faces the world's x axis (y when up is within 25
+    /// degrees of x) turned to the horizontal.
+    void orient(const dealii::Tensor<1, 3> &forward, const dealii::Tensor<1, 3> &up,
+                double view_radius_degrees);
 
     /// The radiance a film mirrors from the unit direction @p d.
     LinearRGB reflected(const dealii::Tensor<1, 3> &d) const;
