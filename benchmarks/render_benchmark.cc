@@ -4,10 +4,13 @@
 // camera, in each look, at 1, 4 (the default) and 16 rays a pixel, on one
 // core and on two. The thickness is a draining profile (thin on top,
 // thick below) so that the picture shows colours; the cost does not depend
-// on it. Release build. Writes render_benchmark.csv into --csv-dir only
-// and, with --image FILE, the default image (studio, 4 rays) as a PNG.
+// on it. Then every scene in prm/ as it sets up its images (camera, size,
+// look, rays), on its initial film. Release build. Writes
+// render_benchmark.csv and render_scenes.csv into --csv-dir only and, with
+// --image FILE, the foam's default image (studio, 4 rays) as a PNG.
 //
 //   lamella-render-benchmark [--source-dir DIR] [--csv-dir DIR] [--images N] [--image FILE]
+//                            [--case LOOK:RAYS:THREADS]
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
@@ -19,6 +22,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -28,7 +32,7 @@ using namespace lamella;
 
 int main(int argc, char **argv)
 {
-  std::string  src = ".", csv_dir, image_file;
+  std::string  src = ".", csv_dir, image_file, only_case;
   unsigned int repeats = 5;
   benchmarks::CommandLine cli("lamella-render-benchmark",
                               "Cost of a 640x480 image of the 100-bubble gmsh foam per look, rays a pixel "
@@ -37,6 +41,8 @@ int main(int argc, char **argv)
   cli.csv_dir(csv_dir, "render_benchmark.csv");
   cli.count("--images", "images timed per case (after one untimed)", repeats, 1);
   cli.text("--image", "FILE", "write the default image (studio, 4 rays a pixel) to FILE", image_file);
+  cli.text("--case", "LOOK:RAYS:THREADS", "time only this case of the foam (e.g. studio:4:2), not the scenes",
+           only_case);
   cli.parse(argc, argv);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
   try
@@ -72,6 +78,8 @@ int main(int argc, char **argv)
         for (const unsigned int rays : {1u, 4u, 16u})
           for (const unsigned int threads : {1u, 2u})
             {
+              if (!only_case.empty() && only_case != look + ":" + std::to_string(rays) + ":" + std::to_string(threads))
+                continue;
               dealii::MultithreadInfo::set_thread_limit(threads);
               render::FilmRenderer renderer;
               renderer.set_camera(camera);
@@ -92,6 +100,47 @@ int main(int argc, char **argv)
               csv << look << "," << rays << "," << threads << "," << ms << "," << mesh.n_vertices() << ","
                   << mesh.n_triangles() << "\n";
             }
+    }
+  catch (const std::exception &e)
+    {
+      std::cerr << "lamella-render-benchmark: " << e.what() << "\n";
+      return 1;
+    }
+  if (!only_case.empty())
+    return 0;
+  try
+    {
+      // The scenes as they are, on both cores: the images of their start.
+      dealii::MultithreadInfo::set_thread_limit(2);
+      std::vector<std::string> scenes;
+      for (const auto &entry : std::filesystem::directory_iterator(src + "/prm"))
+        if (entry.path().extension() == ".prm")
+          scenes.push_back(entry.path().string());
+      std::sort(scenes.begin(), scenes.end());
+      std::ofstream csv = benchmarks::csv_file(csv_dir, "render_scenes.csv");
+      csv << "scene,triangles,width,height,samples_per_pixel,look,ms_per_image\n";
+      std::cout << "each scene's images, its first state, 2 threads, ms per image, mean of " << repeats << ":\n";
+      for (const std::string &scene : scenes)
+        {
+          Simulation sim(scene, {"Output/Directory=", "Output/Progress=false"});
+          render::FilmRenderer      &renderer = sim.film_renderer();
+          const SurfaceMesh         &mesh     = sim.state().mesh;
+          const std::vector<double>  h(sim.state().thickness.begin(), sim.state().thickness.end());
+          renderer.image(mesh, h);
+          const auto start = std::chrono::steady_clock::now();
+          for (unsigned int k = 0; k < repeats; ++k)
+            renderer.image(mesh, h);
+          const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / repeats;
+          const std::string name = std::filesystem::path(scene).stem().string();
+          const auto       &c    = renderer.camera();
+          std::cout << "  " << std::setw(24) << std::left << name << std::right << std::setw(7)
+                    << mesh.n_triangles() << " triangles, " << c.width << "x" << c.height << ", "
+                    << renderer.samples_per_pixel() << " rays, " << renderer.environment().name() << ": "
+                    << std::fixed << std::setprecision(1) << ms << " ms\n";
+          csv << name << "," << mesh.n_triangles() << "," << c.width << "," << c.height << ","
+              << renderer.samples_per_pixel() << "," << renderer.environment().name() << "," << ms << "\n";
+        }
     }
   catch (const std::exception &e)
     {

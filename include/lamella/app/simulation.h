@@ -89,6 +89,8 @@ namespace lamella
     const RunIdentity &identity() const { return run_identity; }
 
     const FilmState &state() const { return film; }
+    /// The images' renderer as the scene set it up (lamella-render-benchmark).
+    render::FilmRenderer &film_renderer() { return renderer; }
     double           time_step() const { return dt; }
     unsigned int     n_steps() const { return steps; }
 
