@@ -91,9 +91,9 @@ set_tests_properties(test_remesh.ten_bubbles_plateau test_motion.ten_bubbles_cle
 # argument with one line, without running anything or writing doc/data.
 # (test_fem.debug is test_fem's source again, and 4 s per start under ASan.)
 set(LAMELLA_PROGRAMS lamella lamella-benchmark lamella-flow-benchmark lamella-foam-benchmark
-  lamella-motion-benchmark lamella-remesh-benchmark lamella-long-run test_fem test_waves test_flow test_advection test_foam
+  lamella-motion-benchmark lamella-remesh-benchmark lamella-render-benchmark lamella-long-run test_fem test_waves test_flow test_advection test_foam
   test_output test_motion test_remesh test_remesh_checks test_restart test_interference_colour test_render
-  fuzz_replay_obj fuzz_replay_gmsh fuzz_replay_parameters fuzz_replay_face_labels)
+  fuzz_replay_obj fuzz_replay_gmsh fuzz_replay_parameters fuzz_replay_face_labels fuzz_replay_hdr)
 list(TRANSFORM LAMELLA_PROGRAMS REPLACE "(.+)" "$<TARGET_FILE:\\1>")
 add_test(NAME program_arguments
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/program_arguments_test.sh ${CMAKE_SOURCE_DIR} ${LAMELLA_PROGRAMS})
