@@ -424,7 +424,7 @@ namespace
                   source + "/prm/double_bubble_merge.prm", {"Remeshing/Interval=1"}, 0.002, 20);
   }
 
-  /// Resumed at step 295, between a T1's border collapse (step 294) and
+  /// Resumed at step 295, between a T1's border collapse (step 291) and
   /// the vertex pop (step 300) of the four-bubble scene (coarse, as
   /// test_motion's): the
   /// checkpoint carries where the border vanished, without which the
