@@ -968,6 +968,32 @@ namespace
     check("four bubbles: liquid through the T1", s.final.mass_drift < 1e-13, s.final.mass_drift, "< 1e-13");
   }
 
+  /// Runs @p sim to its end: "" then, else the diagnosis it stopped with.
+  std::string run_to_end(Simulation &sim, RunSummary &summary)
+  {
+    try
+      {
+        summary = sim.run();
+      }
+    catch (const std::exception &e)
+      {
+        return e.what();
+      }
+    return "";
+  }
+
+  /// The largest relative difference of a bubble's air volume from its
+  /// target.
+  double air_volume_drift(const FilmState &state)
+  {
+    const auto volume = region_volumes(state.mesh);
+    double     drift  = 0;
+    for (unsigned int r = 1; r < volume.size() && r < state.air_volume_target.size(); ++r)
+      if (state.air_volume_target[r] > 0)
+        drift = std::max(drift, std::abs(volume[r] / state.air_volume_target[r] - 1));
+    return drift;
+  }
+
   /// The authors' 10bubbles.obj moving (remesh + normal motion, dt 1 ms):
   /// its films meet almost tangentially and start at 2.8 m/s, so without
   /// the clearance two films cross in the second step (the remesh's check
@@ -990,20 +1016,10 @@ namespace
     sim.observe_steps([&](const FilmState &state) {
       crossing_steps += !intersecting_triangles(state.mesh, 1).empty();
       held += state.report.clearance_limited;
-      const auto volume = region_volumes(state.mesh);
-      for (unsigned int r = 1; r < volume.size() && r < state.air_volume_target.size(); ++r)
-        if (state.air_volume_target[r] > 0)
-          drift = std::max(drift, std::abs(volume[r] / state.air_volume_target[r] - 1));
+      drift = std::max(drift, air_volume_drift(state));
     });
-    std::string stopped;
-    try
-      {
-        sim.run();
-      }
-    catch (const std::exception &e)
-      {
-        stopped = e.what();
-      }
+    RunSummary        summary;
+    const std::string stopped = run_to_end(sim, summary);
     std::cout << "  steps " << sim.state().step << ", vertex steps held " << held << "\n";
     check("10bubbles moving: 30 steps without a stop", stopped.empty() && sim.state().step == 30,
           stopped.empty() ? std::to_string(sim.state().step) + " steps" : stopped);
@@ -1034,21 +1050,10 @@ namespace
     sim.observe_steps([&](const FilmState &state) {
       t1 += state.report.t1_events;
       held += state.report.slivers_held;
-      const auto volume = region_volumes(state.mesh);
-      for (unsigned int r = 1; r < volume.size() && r < state.air_volume_target.size(); ++r)
-        if (state.air_volume_target[r] > 0)
-          drift = std::max(drift, std::abs(volume[r] / state.air_volume_target[r] - 1));
+      drift = std::max(drift, air_volume_drift(state));
     });
-    std::string stopped;
-    RunSummary  summary;
-    try
-      {
-        summary = sim.run();
-      }
-    catch (const std::exception &e)
-      {
-        stopped = e.what();
-      }
+    RunSummary        summary;
+    const std::string stopped = run_to_end(sim, summary);
     const auto          end    = plateau_angles(sim.state().mesh);
     const PlateauCounts counts = count_plateau(sim.state().mesh);
     const double mean_start = PlateauAngles::mean_deviation(start.film_angles, film_angle_ideal),
@@ -1108,16 +1113,8 @@ namespace
                           "Output/Interval=0"}));
     unsigned int held = 0;
     sim.observe_steps([&](const FilmState &state) { held += state.report.slivers_held; });
-    std::string stopped;
-    RunSummary  summary;
-    try
-      {
-        summary = sim.run();
-      }
-    catch (const std::exception &e)
-      {
-        stopped = e.what();
-      }
+    RunSummary        summary;
+    const std::string stopped = run_to_end(sim, summary);
     std::cout << "  " << sim.state().mesh.n_vertices() << " vertices, steps " << sim.state().step
               << ", vertex steps held at slivers " << held << "\n";
     check("twenty bubbles: 10 steps without a stop", stopped.empty() && sim.state().step == 10,
