@@ -133,7 +133,8 @@ int main(int argc, char **argv)
               {
                 scene = src + "/benchmarks/ten_bubbles.prm";
                 o.insert(o.end(), {"Mesh/File/File name=" + ten, "Mesh/File/Face labels=" + meshes + "/10bubbles_flabel.txt",
-                                   "Normal motion/Minimum quality=0.001", "Normal motion/Damping rate=100"});
+                                   "Normal motion/Minimum quality=0.005", "Normal motion/Damping rate=100",
+                                   "Normal motion/Hold slivers=true"});
               }
             else
               o.push_back("Mesh/File/File name=" + giant);

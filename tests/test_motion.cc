@@ -28,6 +28,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -1011,21 +1012,31 @@ namespace
                      quiet({"Mesh/File/File name=" + obj, "Mesh/File/Face labels=" + labels,
                             "Simulation/Stages=remesh, normal motion", "Normal motion/Minimum quality=0.005",
                             "Normal motion/Hold slivers=true", "Simulation/End time=0.03"}));
-    unsigned int crossing_steps = 0, held = 0;
+    unsigned int crossing_steps = 0, held = 0, late_t1 = 0, retries = 0;
     double       drift          = 0;
     sim.observe_steps([&](const FilmState &state) {
       crossing_steps += !intersecting_triangles(state.mesh, 1).empty();
       held += state.report.clearance_limited;
       drift = std::max(drift, air_volume_drift(state));
+      if (state.step > 15)
+        late_t1 += state.report.t1_events;
+      retries += state.report.remesh_retries;
     });
     RunSummary        summary;
     const std::string stopped = run_to_end(sim, summary);
-    std::cout << "  steps " << sim.state().step << ", vertex steps held " << held << "\n";
+    std::cout << "  steps " << sim.state().step << ", vertex steps held " << held << ", T1 events in steps 16-30 "
+              << late_t1 << ", remeshes made again careful " << retries << "\n";
     check("10bubbles moving: 30 steps without a stop", stopped.empty() && sim.state().step == 30,
           stopped.empty() ? std::to_string(sim.state().step) + " steps" : stopped);
     check("10bubbles moving: no step leaves intersecting films", crossing_steps == 0, crossing_steps, "0");
     check("10bubbles moving: vertices held by the clearance", held > 0, held, "> 0");
     check("10bubbles moving: air volumes with held vertices", drift < 1e-10, drift, "< 1e-10");
+    // A film zipped and popped back the same way, or a border collapsed and
+    // pulled out again, is no T1: before those were refused, 4 per step.
+    check("10bubbles moving: no T1 made and undone at every step", late_t1 <= 15, late_t1, "<= 15 in 15 steps");
+    // The fast remesh intersected at the same narrow gap every step: after
+    // one retry the next ten remeshes are careful at once.
+    check("10bubbles moving: fast remeshes retried", retries <= 4, retries, "<= 4 in 30 steps");
   }
 
   /// prm/ten_bubbles_relax.prm, 60 ms: the gmsh cluster, whose borders are
@@ -1516,6 +1527,27 @@ namespace
     d -= h[1];
     check("deforming sphere, 50 steps: thickness with auto against direct (relative)",
           d.linfty_norm() <= 1e-8 * h[1].linfty_norm(), d.linfty_norm() / h[1].linfty_norm(), "<= 1e-8");
+
+    // With remeshing every remesh builds the flow anew: auto is CG from the
+    // start there (a factorisation per remesh was 200 of 670 ms a step on
+    // giantBubble); the swirl remeshed every step, level 4, 5 steps.
+    std::vector<Vector> remeshed;
+    unsigned int        fewest = std::numeric_limits<unsigned int>::max();
+    for (const std::string method : {"auto", "direct"})
+      {
+        Simulation sim(source_dir + "/prm/sphere_swirl.prm",
+                       quiet({"Mesh/Icosphere/Refinement level=4", "Simulation/Stages=remesh, film flow",
+                              "Simulation/End time=0.05", "Images/Interval=0", "Linear solver/Method=" + method}));
+        if (method == "auto")
+          sim.observe_steps([&](const FilmState &state) { fewest = std::min(fewest, state.report.solver_iterations); });
+        sim.run();
+        remeshed.push_back(sim.state().thickness);
+      }
+    check("swirl remeshed every step: auto solves by CG at every step", fewest > 1, fewest, "> 1 iteration");
+    Vector r = remeshed[0];
+    r -= remeshed[1];
+    check("swirl remeshed every step: thickness with auto against direct (relative)",
+          r.linfty_norm() <= 1e-8 * remeshed[1].linfty_norm(), r.linfty_norm() / remeshed[1].linfty_norm(), "<= 1e-8");
   }
 
   /// A film whose vertex areas collapse (a bubble deflated to 3e-4 of its

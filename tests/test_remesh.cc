@@ -390,7 +390,7 @@ namespace
     std::cout << "10bubbles: " << r.pops << " T1 pops, " << r.splits << " splits, " << r.collapses << " collapses, "
               << r.flips << " flips, " << r.zips << " zips in " << seconds << " s (edit " << r.seconds_edit << ", rebuild "
               << r.seconds_rebuild << ", transfer " << r.seconds_transfer << ", check " << r.seconds_check
-              << (r.careful ? ", made again with every edit checked" : "") << "); border edges without three films "
+              << (r.retried ? ", made again with every edit checked" : "") << "); border edges without three films "
               << before.borders_other << " -> " << after.borders_other << ", junctions without four borders "
               << before.junctions_other << " -> " << after.junctions_other << "\n";
     check("10bubbles input: border edges without three films", before.borders_other == 43, before.borders_other, "43");
@@ -423,8 +423,10 @@ namespace
     }
     std::cout << "10bubbles: worst quality " << q0 << " -> " << r.worst_quality_after << ", triangles below 0.05: "
               << below(mesh) << " -> " << below(state.mesh) << "\n";
+    // (6: the input remesh's zips whose pops are refused are undone with
+    // the rest of that T1, which leaves their slivers; 4 when they stayed)
     check("10bubbles: triangles below quality 0.05 (from " + std::to_string(below(mesh)) + ")",
-          below(state.mesh) <= 5, below(state.mesh), "<= 5");
+          below(state.mesh) <= 6, below(state.mesh), "<= 6");
     const auto pairs = intersecting_triangles(state.mesh);
     check("10bubbles: no intersecting triangles after the remesh and its pops", pairs.empty(), pairs.size(),
           "0 (" + describe_intersections(state.mesh, pairs) + ")");

@@ -46,7 +46,12 @@ namespace lamella
     for (const auto &t : triangles)
       sum += x[t[0]].distance(x[t[1]]);
     cell = triangles.empty() ? 1 : std::max(sum / triangles.size(), 1e-300);
-    grid.clear();
+    std::size_t buckets = 1024;
+    while (buckets < 8 * triangles.size())
+      buckets *= 2;
+    grid_head.assign(buckets, dealii::numbers::invalid_unsigned_int);
+    grid_entry.clear();
+    grid_entry.reserve(4 * buckets);
     for (unsigned int t = 0; t < triangles.size(); ++t)
       if (triangle_alive[t])
         enter_grid(t);
@@ -81,7 +86,11 @@ namespace lamella
     for (auto i = r[0]; i <= r[3]; ++i)
       for (auto j = r[1]; j <= r[4]; ++j)
         for (auto k = r[2]; k <= r[5]; ++k)
-          grid[cell_key(i, j, k)].push_back(t);
+          {
+            unsigned int &head = grid_head[cell_key(i, j, k) & (grid_head.size() - 1)];
+            grid_entry.push_back({{t, head}});
+            head = grid_entry.size() - 1;
+          }
   }
 
   bool LocalMesh::triangle_clear(unsigned int t) const
@@ -91,14 +100,22 @@ namespace lamella
     const auto                         &v = triangles[t];
     const std::array<dealii::Point<3>, 3> p = {{x[v[0]], x[v[1]], x[v[2]]}};
     const auto                          r = cell_range(p, cell);
-    std::vector<unsigned int>           seen;
+    // Each candidate once: stamped with this query's number (no sort).
+    if (stamp.size() < triangles.size())
+      stamp.resize(triangles.size(), 0);
+    ++query;
+    std::vector<unsigned int> &seen = candidates;
+    seen.clear();
     for (auto i = r[0]; i <= r[3]; ++i)
       for (auto j = r[1]; j <= r[4]; ++j)
         for (auto k = r[2]; k <= r[5]; ++k)
-          if (const auto found = grid.find(cell_key(i, j, k)); found != grid.end())
-            seen.insert(seen.end(), found->second.begin(), found->second.end());
-    std::sort(seen.begin(), seen.end());
-    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+          for (unsigned int e = grid_head[cell_key(i, j, k) & (grid_head.size() - 1)];
+               e != dealii::numbers::invalid_unsigned_int; e = grid_entry[e][1])
+            if (const unsigned int s = grid_entry[e][0]; stamp[s] != query)
+              {
+                stamp[s] = query;
+                seen.push_back(s);
+              }
     for (const unsigned int s : seen)
       {
         if (s == t || !triangle_alive[s])
@@ -328,12 +345,17 @@ namespace lamella
     return worst;
   }
 
-  bool LocalMesh::star_agrees(unsigned int v) const
+  bool LocalMesh::star_agrees(unsigned int v, bool borders_only) const
   {
     for (const unsigned int t : star[v])
       for (unsigned int k = 0; k < 3; ++k)
-        if (!regions_agree(triangles[t][k], triangles[t][(k + 1) % 3]))
-          return false;
+        {
+          const unsigned int a = triangles[t][k], b = triangles[t][(k + 1) % 3];
+          if (borders_only && (kind[a] == film || kind[b] == film))
+            continue;
+          if (!regions_agree(a, b))
+            return false;
+        }
     return true;
   }
 
@@ -511,6 +533,13 @@ namespace lamella
     std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
     if (common != apex)
       return false;
+    // A border edge whose ends are both on borders to one apex closes a
+    // loop of three borders (the opening a T1 left where a region met
+    // itself): collapsed, two borders would lie on one edge.
+    if (!zip && on_edge.size() >= 3)
+      for (const unsigned int c : apex)
+        if (edge_triangles(a, c).size() >= 3 && edge_triangles(b, c).size() >= 3)
+          return false;
     // A triangle on the edge whose other two edges are both Plateau borders
     // (or wires) is a whole film corner: removing it would end a film
     // (a zip does so on purpose: the two borders become one).
@@ -574,6 +603,15 @@ namespace lamella
     return true;
   }
 
+  bool LocalMesh::can_zip(unsigned int a, unsigned int b, double min_quality, double max_length) const
+  {
+    if (kind[a] == junction && kind[b] != junction)
+      std::swap(a, b);
+    const bool             middle = kind[a] == kind[b];
+    const dealii::Point<3> p      = middle ? dealii::Point<3>(0.5 * (x[a] + x[b])) : x[b];
+    return can_collapse(a, b, p, min_quality, max_length, true);
+  }
+
   void LocalMesh::classify_vertex(unsigned int v)
   {
     if (kind[v] == wire)
@@ -602,6 +640,13 @@ namespace lamella
     for (const auto &field : vertex_fields)
       fields_b.push_back(field[b]);
     const Tangent v_b = normal_velocity.empty() ? Tangent() : normal_velocity[b];
+    const auto borders_at = [&](unsigned int v) {
+      unsigned int n = 0;
+      for (const unsigned int w : neighbours(v))
+        n += edge_triangles(v, w).size() >= 3;
+      return n;
+    };
+    const unsigned int borders_before = std::max(borders_at(a), borders_at(b));
 
     if (middle)
       {
@@ -621,7 +666,9 @@ namespace lamella
         set_triangle(t, v);
       }
     this->moved(b);
-    if (star_agrees(b) && star_clear(b))
+    // An ordinary collapse never makes borders meet (two points of one
+    // border joined across a T1's opening would make its five cones again).
+    if (star_agrees(b) && star_clear(b) && (zip || borders_at(b) <= borders_before))
       return true;
     // The films around b no longer agree on their regions (one moved past
     // another at a border): undone.
@@ -817,7 +864,7 @@ namespace lamella
     const auto old1 = triangles[t1], old2 = triangles[t2];
     set_triangle(t1, {{d, b, c}});
     set_triangle(t2, {{c, a, d}});
-    if (!star_agrees(c) || !star_agrees(d) || !triangle_clear(t1) || !triangle_clear(t2))
+    if (!star_agrees(c, true) || !star_agrees(d, true) || !triangle_clear(t1) || !triangle_clear(t2))
       {
         set_triangle(t1, old1);
         set_triangle(t2, old2);

@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
+#include <memory>
 #include <set>
 
 namespace lamella
@@ -171,7 +173,8 @@ namespace lamella
     /// of its border vertices) or a Plateau border shorter (an edge between
     /// two junction points): shortest first, joined. A vanished border's
     /// point is recorded in @p vanished.
-    unsigned int zip_thin_films(LocalMesh &mesh, const RemeshSettings &s, std::vector<VanishedBorder> &vanished)
+    unsigned int zip_thin_films(LocalMesh &mesh, const RemeshSettings &s, std::vector<VanishedBorder> &vanished,
+                                const std::function<void()> &before_first_zip)
     {
       std::vector<std::pair<double, std::array<unsigned int, 2>>> chords;
       for (const auto &e : live_edges(mesh))
@@ -199,10 +202,38 @@ namespace lamella
                     if (!on_edge.count(r))
                       apart.insert(r);
               }
-            if (!mesh.zip(e[0], e[1], 0, s.split_above * s.target_length) && !pinch_corner(mesh, e[0], e[1]))
+            // A chord across a film (or a border edge carrying a film's
+            // corner): if the four-film edges the zip makes would pop back
+            // into a film it removed (that film's tension wins), the film is
+            // only narrow there (a wedge at a junction point, the tapered end
+            // of a new film), not collapsing: no T1 (else it is zipped and
+            // popped again at every remesh).
+            before_first_zip();
+            std::set<std::array<int, 2>> removed;
+            if (!border)
+              for (const unsigned int t : mesh.edge_triangles(e[0], e[1]))
+                removed.insert(std::array<int, 2>{{std::min(mesh.regions[t][0], mesh.regions[t][1]),
+                                                   std::max(mesh.regions[t][0], mesh.regions[t][1])}});
+            const double               max_length = s.split_above * s.target_length;
+            std::unique_ptr<LocalMesh> before =
+              !removed.empty() && mesh.can_zip(e[0], e[1], 0, max_length) ? std::make_unique<LocalMesh>(mesh) : nullptr;
+            if (mesh.zip(e[0], e[1], 0, max_length))
+              {
+                const unsigned int kept  = mesh.vertex_alive(e[0]) ? e[0] : e[1];
+                const auto         links = mesh.neighbours(kept);
+                if (before && std::any_of(links.begin(), links.end(), [&](unsigned int w) {
+                      return mesh.edge_triangles(kept, w).size() == 4 && removed.count(pop_film_regions(mesh, kept, w));
+                    }))
+                  {
+                    mesh = std::move(*before);
+                    continue;
+                  }
+              }
+            else if (!pinch_corner(mesh, e[0], e[1]))
               continue;
             ++zips;
-            if (apart.size() == 2)
+            // (one region: it meets itself there, {r, r})
+            if (apart.size() == 2 || apart.size() == 1)
               {
                 const unsigned int kept = mesh.vertex_alive(e[0]) ? e[0] : e[1];
                 vanished.push_back(VanishedBorder{mesh.x[kept], {{*apart.begin(), *apart.rbegin()}}});
@@ -263,17 +294,49 @@ namespace lamella
         mesh.check_clearance();
       if (settings.t1)
         report.pops += pop_four_film_edges(mesh, settings.pop_separation);
+      // A T1 is made whole or not at all: the mesh as it was before the
+      // first zip, to go back to if the pop after the zips leaves more
+      // edges of four films than there were (a pop refused because the
+      // films about it would not agree, or would intersect).
+      std::unique_ptr<LocalMesh>  before_zips;
+      std::vector<VanishedBorder> vanished_before_zips;
+      RemeshReport                report_before_zips;
+      unsigned int                pass_before_zips = 0;
       for (unsigned int pass = 0; pass < settings.passes; ++pass)
         {
           report.splits += split_long_edges(mesh, settings);
           report.collapses += collapse_short_edges(mesh, settings);
           if (settings.t1)
-            report.zips += zip_thin_films(mesh, settings, vanished);
+            report.zips += zip_thin_films(mesh, settings, vanished, [&]() {
+              if (before_zips)
+                return;
+              before_zips          = std::make_unique<LocalMesh>(mesh);
+              vanished_before_zips = vanished;
+              report_before_zips   = report;
+              pass_before_zips     = pass;
+            });
           report.flips += flip_edges(mesh, settings);
         }
       // What the zips closed, popped in the same remesh.
       if (settings.t1 && report.zips > 0)
-        report.pops += pop_four_film_edges(mesh, settings.pop_separation);
+        {
+          report.pops += pop_four_film_edges(mesh, settings.pop_separation);
+          if (four_film_edges(mesh) > four_film_edges(*before_zips))
+            {
+              mesh     = std::move(*before_zips);
+              vanished = std::move(vanished_before_zips);
+              report   = report_before_zips;
+              for (unsigned int pass = pass_before_zips; pass < settings.passes; ++pass)
+                {
+                  if (pass > pass_before_zips)
+                    {
+                      report.splits += split_long_edges(mesh, settings);
+                      report.collapses += collapse_short_edges(mesh, settings);
+                    }
+                  report.flips += flip_edges(mesh, settings);
+                }
+            }
+        }
       if (settings.t1)
         {
           report.pops += pop_junction_points(mesh, settings.pop_separation, vanished, settings.target_length);
@@ -350,10 +413,19 @@ namespace lamella
             if (slide[i].norm_square() > 0)
               {
                 const double before = probe.worst_quality_at(i);
+                const auto   star   = probe.triangles_at(i);
+                std::vector<Tangent> normal_before;
+                for (const unsigned int t : star)
+                  normal_before.push_back(probe.normal(t));
                 probe.x[i] += slide[i];
                 probe.moved(i);
                 const double after = probe.worst_quality_at(i);
-                if (!probe.star_agrees(i) || (after < before && after < 0.3) || !probe.star_clear(i))
+                // (a slide that turns a triangle by more than 60 degrees
+                // folds the film onto its neighbour, as in a T1's narrow strip)
+                bool folds = false;
+                for (unsigned int k = 0; k < star.size(); ++k)
+                  folds = folds || probe.normal(star[k]) * normal_before[k] < 0.5;
+                if (folds || !probe.star_agrees(i, true) || (after < before && after < 0.3) || !probe.star_clear(i))
                   {
                     probe.x[i] -= slide[i];
                     probe.moved(i);
@@ -410,6 +482,15 @@ namespace lamella
     // (it did not before) is the remesh made again from the same state with
     // every edit checked (measured on giantBubble: 1.05 s an event with the
     // checks on every edit, doc/remeshing.md).
+    if (settings.careful && settings.check_intersections)
+      {
+        RemeshReport report = remesh_once(state, settings, true, memory, old_component, old_liquid);
+        report.careful      = true;
+        const auto check_start = Clock::now();
+        report.intersections   = intersecting_triangles(state.mesh);
+        report.seconds_check   = since(check_start);
+        return report;
+      }
     const FilmSnapshot before(state, true);
     const auto                 clock    = Clock::now();
     RemeshReport               report   = remesh_once(state, settings, false, memory, old_component, old_liquid);
@@ -425,6 +506,7 @@ namespace lamella
     memory                = vanished_before;
     report                = remesh_once(state, settings, true, memory, old_component, old_liquid);
     report.careful        = true;
+    report.retried        = true;
     report.seconds_edit += first;
     check_start          = Clock::now();
     report.intersections = intersecting_triangles(state.mesh);

@@ -109,7 +109,8 @@ namespace lamella
 
   std::vector<double> Remeshing::carried_state() const
   {
-    std::vector<double> out{reference_length, double(events), double(total_edits), double(total_t1)};
+    std::vector<double> out{reference_length, double(events), double(total_edits), double(total_t1),
+                            double(careful_left)};
     for (const auto &b : vanished)
       out.insert(out.end(), {b.at[0], b.at[1], b.at[2], double(b.regions[0]), double(b.regions[1])});
     return out;
@@ -117,16 +118,17 @@ namespace lamella
 
   void Remeshing::restore_carried_state(const std::vector<double> &state)
   {
-    if (state.size() >= 4 && (state.size() - 4) % 5 == 0)
+    if (state.size() >= 5 && (state.size() - 5) % 5 == 0)
       {
         vanished.clear();
-        for (unsigned int k = 4; k < state.size(); k += 5)
+        for (unsigned int k = 5; k < state.size(); k += 5)
           vanished.push_back({dealii::Point<3>(state[k], state[k + 1], state[k + 2]),
                               {{int(state[k + 3]), int(state[k + 4])}}});
         reference_length = state[0];
         events           = static_cast<unsigned int>(state[1]);
         total_edits      = static_cast<unsigned int>(state[2]);
         total_t1         = static_cast<unsigned int>(state[3]);
+        careful_left     = static_cast<unsigned int>(state[4]);
         set_lengths();
       }
   }
@@ -160,7 +162,14 @@ namespace lamella
   {
     RemeshSettings s = settings;
     s.passes         = passes;
+    s.careful        = careful_left > 0;
     last             = remesh(state, s, &vanished);
+    // Ten careful remeshes after one that needed it, then the fast one is
+    // tried again (10bubbles.obj: the fast one intersected at every step).
+    if (careful_left > 0)
+      --careful_left;
+    else if (last.retried)
+      careful_left = 10;
     seconds["edit"] += last.seconds_edit;
     seconds["rebuild"] += last.seconds_rebuild;
     seconds["transfer"] += last.seconds_transfer;
@@ -176,6 +185,7 @@ namespace lamella
                            " (a film passed through another in the motion: try a smaller time step)"));
     state.report.remesh_edits += last.splits + last.collapses + last.flips;
     state.report.t1_events += last.pops + last.zips;
+    state.report.remesh_retries += last.retried;
     total_edits += last.splits + last.collapses + last.flips;
     total_t1 += last.pops + last.zips;
     ++events;

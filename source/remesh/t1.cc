@@ -14,13 +14,19 @@ namespace lamella
 
     Edge edge_key(unsigned int a, unsigned int b) { return {{std::min(a, b), std::max(a, b)}}; }
 
+    /// The valence of every edge between two vertices off the films'
+    /// interiors (only there can three or more films meet).
     std::map<Edge, unsigned int> edge_valences(const LocalMesh &mesh)
     {
       std::map<Edge, unsigned int> valence;
       for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
         if (mesh.alive(t))
           for (unsigned int k = 0; k < 3; ++k)
-            ++valence[edge_key(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3])];
+            {
+              const unsigned int a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
+              if (mesh.kind[a] != LocalMesh::film && mesh.kind[b] != LocalMesh::film)
+                ++valence[edge_key(a, b)];
+            }
       return valence;
     }
 
@@ -64,6 +70,14 @@ namespace lamella
           fan.gap[k]                 = mesh.regions[t][ccw ? 1 : 0];
         }
       return fan;
+    }
+
+    /// The pairing that pulls harder: films s, s+1 together (s = 0 or 1).
+    unsigned int preferred_pairing(const EdgeFan &fan)
+    {
+      const double even = (fan.direction[0] + fan.direction[1]).norm() + (fan.direction[2] + fan.direction[3]).norm();
+      const double odd  = (fan.direction[1] + fan.direction[2]).norm() + (fan.direction[3] + fan.direction[0]).norm();
+      return even >= odd ? 0 : 1;
     }
 
     /// Pops one chain with pairing @p s (films s, s+1 of the first edge's
@@ -158,6 +172,20 @@ namespace lamella
     }
   } // namespace
 
+  unsigned int four_film_edges(const LocalMesh &mesh)
+  {
+    const auto valence = edge_valences(mesh);
+    return std::count_if(valence.begin(), valence.end(), [](const auto &e) { return e.second == 4; });
+  }
+
+  std::array<int, 2> pop_film_regions(const LocalMesh &mesh, unsigned int a, unsigned int b)
+  {
+    const EdgeFan      fan = fan_of(mesh, a, b);
+    const unsigned int s   = preferred_pairing(fan);
+    const int          p = fan.gap[(s + 1) % 4], q = fan.gap[(s + 3) % 4];
+    return {{std::min(p, q), std::max(p, q)}};
+  }
+
   unsigned int pop_four_film_edges(LocalMesh &mesh, double separation)
   {
     // A chain's inner vertices have exactly two border edges, both of four
@@ -180,6 +208,8 @@ namespace lamella
     };
     {
       const auto valence = edge_valences(mesh);
+      if (std::none_of(valence.begin(), valence.end(), [](const auto &e) { return e.second == 4; }))
+        return 0;
       const auto inner   = inner_of(valence);
       for (const auto &[edge, count] : valence)
         if (count == 4 && !inner[edge[0]] && !inner[edge[1]])
@@ -225,10 +255,8 @@ namespace lamella
             // order when moved); else the other pairing, a smaller
             // separation, or the chain stays as it is (counted by
             // diagnostics.csv).
-            const EdgeFan fan  = fan_of(mesh, chain[0], chain[1]);
-            const double  even = (fan.direction[0] + fan.direction[1]).norm() + (fan.direction[2] + fan.direction[3]).norm();
-            const double  odd  = (fan.direction[1] + fan.direction[2]).norm() + (fan.direction[3] + fan.direction[0]).norm();
-            const unsigned int preferred = even >= odd ? 0 : 1;
+            const EdgeFan      fan       = fan_of(mesh, chain[0], chain[1]);
+            const unsigned int preferred = preferred_pairing(fan);
             bool               ok        = false;
             for (const unsigned int s : {preferred, 1 - preferred})
               for (const double fraction : {1., 0.3, 0.1, 0.03})

@@ -36,6 +36,9 @@ namespace lamella
     unsigned int t1_events         = 0;
     unsigned int remesh_edits_total = 0;
     unsigned int t1_events_total    = 0;
+    /// Remeshes made again with every edit checked (the fast one made the
+    /// surface intersect) in this step.
+    unsigned int remesh_retries     = 0;
     /// Vertices whose step the normal motion's clearance cut short.
     unsigned int clearance_limited  = 0;
     /// Vertices held where their move would squeeze a triangle (Normal

@@ -4,7 +4,6 @@
 
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 namespace lamella
@@ -83,6 +82,9 @@ namespace lamella
     /// one edge of four films, which pop_four_film_edges() then resolves),
     /// or the two junction points of a Plateau border that vanishes.
     bool zip(unsigned int a, unsigned int b, double min_quality, double max_length);
+    /// Whether zip(a, b, ...) passes its checks before it moves anything
+    /// (it can still be undone where the films would not agree).
+    bool can_zip(unsigned int a, unsigned int b, double min_quality, double max_length) const;
     /// T1 where a region's corner vanishes: border vertices a, b, c joined
     /// pairwise by film edges of three films about one region (its
     /// cross-section, narrower than the T1 length) meet at their middle;
@@ -124,8 +126,11 @@ namespace lamella
     /// Kinds from the edge valences (after a pop changed the structure).
     void         classify();
 
-    /// regions_agree() on every edge of the triangles at v.
-    bool   star_agrees(unsigned int v) const;
+    /// regions_agree() on every edge of the triangles at v; with
+    /// @p borders_only on its edges of three or more films (what a move or
+    /// a flip can change: on a film edge the order of two films is no
+    /// matter of geometry).
+    bool   star_agrees(unsigned int v, bool borders_only = false) const;
     /// The worst shape quality of the triangles at v.
     double worst_quality_at(unsigned int v) const;
     /// No triangle at v meets another triangle of the surface beyond what
@@ -163,8 +168,14 @@ namespace lamella
     /// mean edge); stale entries are skipped when read.
     double                                                       cell = 1;
     bool                                                         clearance = false;
-    std::unordered_map<std::uint64_t, std::vector<unsigned int>> grid;
+    /// (a flat hash: per bucket a chain of {triangle, next} entries; cells
+    /// that share a bucket only add candidates, which the boxes filter)
+    std::vector<unsigned int>                                    grid_head;
+    std::vector<std::array<unsigned int, 2>>                     grid_entry;
     void                                                         enter_grid(unsigned int t);
+    /// Scratch of triangle_clear: which query last saw each triangle.
+    mutable std::vector<unsigned int> stamp, candidates;
+    mutable unsigned int              query = 0;
     std::vector<std::vector<unsigned int>>   star; ///< live triangles per vertex
   };
 

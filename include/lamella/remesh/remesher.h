@@ -41,6 +41,9 @@ namespace lamella
     double       pop_separation = 0;
     /// Check the remeshed surface for intersections (exact predicates).
     bool         check_intersections = false;
+    /// With check_intersections: check every edit for clearance at once,
+    /// without the fast attempt first.
+    bool         careful = false;
   };
 
   /// Where a Plateau border vanished (T1): the point it left and the two
@@ -64,9 +67,10 @@ namespace lamella
     double       seconds_edit = 0, seconds_rebuild = 0, seconds_transfer = 0, seconds_check = 0;
     /// With check_intersections: the pairs that intersect after the remesh
     /// (empty: none), and whether the remesh had to be made again with
-    /// every edit checked for clearance.
+    /// every edit checked for clearance (careful; retried: the fast
+    /// remesh had made the surface intersect).
     std::vector<std::array<unsigned int, 2>> intersections;
-    bool                                     careful = false;
+    bool                                     careful = false, retried = false;
     bool         changed() const { return splits + collapses + flips + zips + pops > 0; }
   };
 

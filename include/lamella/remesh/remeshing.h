@@ -21,8 +21,9 @@ namespace lamella
     void        advance(FilmState &state, double dt) override;
     std::map<std::string, double> part_timings() const override { return seconds; }
     /// The reference length (the input's mean edge), the counts of events,
-    /// edits and T1s, and the points where borders vanished: a resumed run
-    /// must not take them from its remeshed mesh.
+    /// edits and T1s, the careful remeshes still to come, and the points
+    /// where borders vanished: a resumed run must not take them from its
+    /// remeshed mesh.
     std::vector<double> carried_state() const override;
     void restore_carried_state(const std::vector<double> &state) override;
 
@@ -40,6 +41,10 @@ namespace lamella
     double         min_length = 0, max_length = 0;
     std::string    unit = "mean edge";
     unsigned int   interval = 1, input_passes = 4, events = 0, total_edits = 0, total_t1 = 0;
+    /// Remeshes still to be made careful at once: where the fast remesh
+    /// made the surface intersect, it would again at the next (the same
+    /// edit near the same narrow gap), and trying costs a second remesh.
+    unsigned int   careful_left = 0;
     double         minimum_quality = 0.3;
     bool           improve_input = true, t1 = true, check_intersections = true;
     RemeshReport   last;

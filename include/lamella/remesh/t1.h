@@ -17,6 +17,13 @@ namespace lamella
   /// region from itself is not taken. Returns the number of chains popped.
   unsigned int pop_four_film_edges(LocalMesh &mesh, double separation);
 
+  /// The number of edges where four films meet.
+  unsigned int four_film_edges(const LocalMesh &mesh);
+
+  /// The regions (ascending) that the new film of a pop of the four-film
+  /// edge (a, b) would separate, with the pairing its tension prefers.
+  std::array<int, 2> pop_film_regions(const LocalMesh &mesh, unsigned int a, unsigned int b);
+
   /// T1 at a point (Da et al. 2015's vertex pop): where five regions (as
   /// cones: a region can meet itself there) meet at one vertex, six
   /// Plateau borders as a vanished border leaves, exactly one pair does not
