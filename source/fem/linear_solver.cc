@@ -4,6 +4,7 @@
 #include <lamella/base/errors.h>
 #include <lamella/fem/linear_solver.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -14,7 +15,8 @@ namespace lamella
     prm.enter_subsection("Linear solver");
     prm.declare_entry("Method", "auto", dealii::Patterns::Selection("auto|direct|amg|cg"),
                       "'auto': 'direct' while the matrix stays (a static mesh), 'cg' once "
-                      "it changes every step (a moving surface, where a factorisation or "
+                      "it changes (a moving surface, or the 'remesh' stage listed: then "
+                      "from the start; a factorisation or "
                       "multigrid hierarchy would be rebuilt every step: 6-13 ms on the "
                       "authors' 10bubbles against 0.1 ms for Jacobi); choose 'amg' for a "
                       "moving surface whose system is stiff (c dt much larger than the "
@@ -44,10 +46,19 @@ namespace lamella
 
   void LinearSolverSettings::parse_parameters(Parameters &prm)
   {
-    Subsection s(prm, "Linear solver");
-    method         = prm.get("Method");
-    tolerance      = prm.get_positive("Tolerance");
-    max_iterations = prm.get_integer("Max iterations");
+    {
+      Subsection s(prm, "Linear solver");
+      method         = prm.get("Method");
+      tolerance      = prm.get_positive("Tolerance");
+      max_iterations = prm.get_integer("Max iterations");
+    }
+    // With remeshing, every remesh builds the stages anew on a new matrix:
+    // 'auto' does not factor it (CG, as on a moving mesh; a factorisation
+    // per remesh was 200 ms on giantBubble).
+    Subsection s(prm, "Simulation");
+    const auto stages = prm.get_list("Stages");
+    if (method == "auto" && std::count(stages.begin(), stages.end(), "remesh"))
+      method = "cg";
   }
 
   void SPDSolver::initialize(const dealii::SparseMatrix<double> &A,

@@ -3,7 +3,6 @@
 #include <lamella/base/errors.h>
 #include <lamella/physics/film_flow.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -66,15 +65,6 @@ namespace lamella
   void FilmFlow::parse_parameters(Parameters &prm)
   {
     context.solver.parse_parameters(prm);
-    {
-      // With remeshing, every remesh makes a new matrix: 'auto' does not
-      // factor it (CG, as on a moving mesh; a factorisation per remesh was
-      // 200 ms on giantBubble).
-      Subsection s(prm, "Simulation");
-      const auto stages = prm.get_list("Stages");
-      if (context.solver.method == "auto" && std::count(stages.begin(), stages.end(), "remesh"))
-        context.solver.method = "cg";
-    }
     std::map<std::string, double> constants;
     {
       Subsection s(prm, "Initial conditions");

@@ -401,18 +401,26 @@ namespace lamella
             }
         if (!held)
           return;
-        correction = volume_correction(state, dt, relax, weight);
+        correction = correction_with_held(state, dt, relax, weight, "clearance: the vertices near vertex ",
+                                          " are all held against other films, so the air volume there cannot "
+                                          "be restored (try a smaller time step, or Clearance = false)");
         for (unsigned int i = 0; i < n; ++i)
-          {
-            move[i] = move_of(i) + correction[i];
-            // A bubble all of whose vertices are held has no one left to
-            // restore its volume (a singular correction).
-            if (!std::isfinite(move[i].norm_square()))
-              throw NumericalBreakdown("clearance: the vertices near vertex " + std::to_string(i) +
-                                       " are all held against other films, so the air volume there "
-                                       "cannot be restored (try a smaller time step, or Clearance = false)");
-          }
+          move[i] = move_of(i) + correction[i];
       }
+  }
+
+  std::vector<Tangent> NormalMotion::correction_with_held(const FilmState &state, double dt,
+                                                         const std::vector<Tangent> &relax,
+                                                         const std::vector<double> &weight, const std::string &who,
+                                                         const std::string &try_instead) const
+  {
+    std::vector<Tangent> correction = volume_correction(state, dt, relax, weight);
+    // A bubble all of whose vertices are held has no one left to restore
+    // its volume (a singular correction).
+    for (unsigned int i = 0; i < correction.size(); ++i)
+      if (!std::isfinite(correction[i].norm_square()))
+        throw NumericalBreakdown(who + std::to_string(i) + try_instead);
+    return correction;
   }
 
   void NormalMotion::hold_slivers(FilmState &state, double dt, std::vector<Tangent> &relax,
@@ -445,12 +453,9 @@ namespace lamella
           }
         if (!held)
           return;
-        correction = volume_correction(state, dt, relax, weight);
-        for (unsigned int i = 0; i < mesh.n_vertices(); ++i)
-          if (!std::isfinite(correction[i].norm_square()))
-            throw NumericalBreakdown("hold slivers: the vertices near vertex " + std::to_string(i) +
-                                     " are all held, so the air volume there cannot be restored (try "
-                                     "Hold slivers = false, or the 'remesh' stage)");
+        correction = correction_with_held(state, dt, relax, weight, "hold slivers: the vertices near vertex ",
+                                          " are all held, so the air volume there cannot be restored (try "
+                                          "Hold slivers = false, or the 'remesh' stage)");
       }
   }
 

@@ -646,7 +646,9 @@ namespace lamella
         n += edge_triangles(v, w).size() >= 3;
       return n;
     };
-    const unsigned int borders_before = std::max(borders_at(a), borders_at(b));
+    // (a film vertex's edges have two films: merged, no edge at b gains one)
+    const bool         check_borders  = !zip && kind[a] != film;
+    const unsigned int borders_before = check_borders ? std::max(borders_at(a), borders_at(b)) : 0;
 
     if (middle)
       {
@@ -668,7 +670,7 @@ namespace lamella
     this->moved(b);
     // An ordinary collapse never makes borders meet (two points of one
     // border joined across a T1's opening would make its five cones again).
-    if (star_agrees(b) && star_clear(b) && (zip || borders_at(b) <= borders_before))
+    if (star_agrees(b) && star_clear(b) && (!check_borders || borders_at(b) <= borders_before))
       return true;
     // The films around b no longer agree on their regions (one moved past
     // another at a border): undone.

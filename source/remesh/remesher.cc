@@ -409,12 +409,14 @@ namespace lamella
           LocalMesh            probe(state);
           if (careful)
             probe.check_clearance();
+          std::vector<unsigned int> star;
+          std::vector<Tangent>      normal_before;
           for (unsigned int i = 0; i < slide.size(); ++i)
             if (slide[i].norm_square() > 0)
               {
                 const double before = probe.worst_quality_at(i);
-                const auto   star   = probe.triangles_at(i);
-                std::vector<Tangent> normal_before;
+                star                = probe.triangles_at(i);
+                normal_before.clear();
                 for (const unsigned int t : star)
                   normal_before.push_back(probe.normal(t));
                 probe.x[i] += slide[i];
@@ -477,40 +479,38 @@ namespace lamella
     unsigned int n_old = 0;
     const auto   old_component = vertex_components(state.mesh, n_old);
     const auto   old_liquid    = component_masses(state, old_component, n_old);
+    // Made with every edit checked for clearance, then checked whole.
+    const auto careful_remesh = [&]() {
+      RemeshReport report     = remesh_once(state, settings, true, memory, old_component, old_liquid);
+      report.careful          = true;
+      const auto check_start  = Clock::now();
+      report.intersections    = intersecting_triangles(state.mesh);
+      report.seconds_check    = since(check_start);
+      return report;
+    };
+    if (settings.careful && settings.check_intersections)
+      return careful_remesh();
     // Fast first: the edits without clearance checks, then one exact check
     // of the whole surface. Only if that finds the remesh made it intersect
     // (it did not before) is the remesh made again from the same state with
     // every edit checked (measured on giantBubble: 1.05 s an event with the
     // checks on every edit, doc/remeshing.md).
-    if (settings.careful && settings.check_intersections)
-      {
-        RemeshReport report = remesh_once(state, settings, true, memory, old_component, old_liquid);
-        report.careful      = true;
-        const auto check_start = Clock::now();
-        report.intersections   = intersecting_triangles(state.mesh);
-        report.seconds_check   = since(check_start);
-        return report;
-      }
     const FilmSnapshot before(state, true);
-    const auto                 clock    = Clock::now();
-    RemeshReport               report   = remesh_once(state, settings, false, memory, old_component, old_liquid);
+    const auto         clock  = Clock::now();
+    RemeshReport       report = remesh_once(state, settings, false, memory, old_component, old_liquid);
     if (!settings.check_intersections)
       return report;
-    auto check_start     = Clock::now();
-    report.intersections = intersecting_triangles(state.mesh);
-    report.seconds_check = since(check_start);
+    const auto check_start = Clock::now();
+    report.intersections   = intersecting_triangles(state.mesh);
+    report.seconds_check   = since(check_start);
     if (report.intersections.empty() || !intersecting_triangles(before.mesh, 1).empty())
       return report;
     before.restore(state);
     const double first = since(clock);
-    memory                = vanished_before;
-    report                = remesh_once(state, settings, true, memory, old_component, old_liquid);
-    report.careful        = true;
-    report.retried        = true;
+    memory             = vanished_before;
+    report             = careful_remesh();
+    report.retried     = true;
     report.seconds_edit += first;
-    check_start          = Clock::now();
-    report.intersections = intersecting_triangles(state.mesh);
-    report.seconds_check = since(check_start);
     return report;
   }
 

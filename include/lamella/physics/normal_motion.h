@@ -63,6 +63,12 @@ namespace lamella
     /// dt v + @p relax, weighted by @p weight (w_i; 0 holds a vertex).
     std::vector<Tangent> volume_correction(const FilmState &state, double dt, const std::vector<Tangent> &relax,
                                            const std::vector<double> &weight) const;
+    /// volume_correction() after vertices were held (weight 0); where all
+    /// of a bubble's vertices are held it is singular: stops, naming @p who
+    /// and what to @p try.
+    std::vector<Tangent> correction_with_held(const FilmState &state, double dt, const std::vector<Tangent> &relax,
+                                              const std::vector<double> &weight, const std::string &who,
+                                              const std::string &try_instead) const;
     /// Holds every vertex whose move (step and correction) would be more
     /// than a third of its clearance to another film: its step cut to that,
     /// its weight in the correction 0, and the correction made again.
