@@ -15,9 +15,11 @@
 #include <lamella/mesh/generators.h>
 #include <lamella/mesh/junction_graph.h>
 #include <lamella/mesh/plateau_angles.h>
+#include <lamella/mesh/readers.h>
 #include <lamella/physics/normal_motion.h>
 #include <lamella/physics/surface_motion.h>
 
+#include <lamella/mesh/wire_curves.h>
 #include <lamella/remesh/intersections.h>
 #include <lamella/remesh/remesher.h>
 
@@ -821,6 +823,44 @@ namespace
     check("double bubble merge: liquid through every remesh", worst_mass < 1e-13, worst_mass, "< 1e-13");
   }
 
+  /// A .geo's wire is gmsh's curve: the twisted loop's spline wire (a
+  /// saddle, no circle) remeshed at 0.4 mean edges keeps every wire vertex
+  /// on the spline (the circle through an edge and its neighbour is off it
+  /// by the curve's torsion).
+  void twisted_loop_wire()
+  {
+    Simulation sim(source_dir + "/prm/catenoid.prm",
+                   quiet({"Images/Interval=0", "Mesh/File/File name=" + source_dir + "/meshes/twisted_loop.geo",
+                          "Simulation/Stages=remesh, normal motion", "Remeshing/Target edge length=0.4",
+                          "Simulation/End time=0.002"}));
+    const unsigned int before = read_mesh(source_dir + "/meshes/twisted_loop.geo").wire_edges.size();
+    sim.run();
+    const SurfaceMesh  &mesh = sim.state().mesh;
+    const EdgeIncidence edges(mesh);
+    WireCurves          spline(source_dir + "/meshes/twisted_loop.geo", 1);
+    double              off = 0;
+    unsigned int        wire = 0;
+    for (unsigned int e = 0; e < edges.n_edges(); ++e)
+      if (edges.valence(e) == 1)
+        {
+          ++wire;
+          for (const unsigned int v : edges.vertices[e])
+            off = std::max(off, spline.distance(1, mesh.vertices[v]));
+        }
+    check("twisted loop remeshed at 0.4 mean edges: wire edges " + std::to_string(before) + " -> " +
+            std::to_string(wire) + ", every wire vertex on gmsh's spline",
+          off < 1e-11 && wire >= 2 * before, off, "< 1e-11 m");
+    // An edge across the closed spline's seam (its parameter jumps at the
+    // loop's first point, (R, 0, 0)): between the points before and after.
+    const double           step = 2 * M_PI / 32, R = 0.05, A = 0.02;
+    const dealii::Point<3> a(R * std::cos(step), -R * std::sin(step), -A * std::sin(2 * step)),
+      b(R * std::cos(step), R * std::sin(step), A * std::sin(2 * step));
+    const auto   across = spline.middle(1, a, b);
+    const double seam   = across ? across->distance(dealii::Point<3>(R, 0, 0)) / a.distance(b) : 1;
+    check("twisted loop: the middle of an edge across the spline's seam is next to the seam point", seam < 0.05,
+          seam, "< 0.05 of the edge");
+  }
+
   /// Remeshing does not change where a film settles: the catenoid's neck
   /// and the cube frame's film area with the 'remesh' stage (every 5 steps)
   /// against without, after the same time.
@@ -867,6 +907,7 @@ namespace
                 check("catenoid remeshed at 0.4 mean edges: " + std::to_string(ring) +
                         " ring edges, every ring vertex on its circle",
                       off < 1e-12 && ring > sim.state().mesh.n_vertices() / 1000, off, "< 1e-12 relative");
+                twisted_loop_wire();
               }
           }
         const double difference = std::abs(measure[1] / measure[0] - 1);

@@ -443,18 +443,30 @@ namespace lamella
     const auto on_edge = edge_triangles(a, b);
     if (on_edge.empty())
       return dealii::numbers::invalid_unsigned_int;
-    const unsigned int m = add_vertex(on_edge.size() == 1 ? wire_middle(a, b) : dealii::Point<3>(0.5 * (x[a] + x[b])),
-                                      a, on_edge.size() == 1 ? wire : on_edge.size() == 2 ? film : border);
+    dealii::Point<3> at(0.5 * (x[a] + x[b]));
+    unsigned int     listed = dealii::numbers::invalid_unsigned_int; // its entry in wire_edges
     if (on_edge.size() == 1)
-      for (unsigned int w = 0; w < wire_edges.size(); ++w)
-        if (std::minmax(wire_edges[w].vertices[0], wire_edges[w].vertices[1]) == std::minmax(a, b))
-          {
-            // Both halves on the same wire (an unlisted edge keeps the default id).
-            const auto id = wire_edges[w].id;
-            wire_edges[w].vertices = {{a, m}};
-            wire_edges.push_back({{{m, b}}, id});
-            break;
-          }
+      {
+        for (unsigned int w = 0; w < wire_edges.size() && listed == dealii::numbers::invalid_unsigned_int; ++w)
+          if (std::minmax(wire_edges[w].vertices[0], wire_edges[w].vertices[1]) == std::minmax(a, b))
+            listed = w;
+        const auto id = listed == dealii::numbers::invalid_unsigned_int ? default_wire_id : wire_edges[listed].id;
+        std::optional<dealii::Point<3>> on_curve;
+        if (curves != nullptr)
+          on_curve = curves->middle(id, x[a], x[b]);
+        if (on_curve)
+          at = *on_curve;
+        else if (!wires_on_polyline)
+          at = wire_middle(a, b);
+      }
+    const unsigned int m = add_vertex(at, a, on_edge.size() == 1 ? wire : on_edge.size() == 2 ? film : border);
+    if (listed != dealii::numbers::invalid_unsigned_int)
+      {
+        // Both halves on the same wire (an unlisted edge keeps the default id).
+        const auto id              = wire_edges[listed].id;
+        wire_edges[listed].vertices = {{a, m}};
+        wire_edges.push_back({{{m, b}}, id});
+      }
     // The middle of the edge: the old P1 field's value there.
     for (auto &field : vertex_fields)
       field[m] = 0.5 * (field[a] + field[b]);

@@ -290,6 +290,7 @@ namespace lamella
       report.worst_quality_before = worst_quality(state.mesh);
 
       LocalMesh mesh(state);
+      mesh.set_wire_curves(settings.wire_curves, settings.wires_on_polyline);
       if (careful)
         mesh.check_clearance();
       if (settings.t1)

@@ -4,6 +4,8 @@
 
 
 #include <cmath>
+#include <filesystem>
+#include <optional>
 #include <sstream>
 
 namespace lamella
@@ -105,6 +107,29 @@ namespace lamella
       prm.fail("T1 length", "must be below 2 x Pop separation (" + std::to_string(2 * pop_separation) +
                               "): a new film would be zipped shut again at once");
     check_intersections = prm.get_bool("Check intersections");
+    prm.leave(); // Remeshing -> Mesh -> Remeshing
+    parse_wire_source(prm);
+    prm.enter("Remeshing");
+  }
+
+  void Remeshing::parse_wire_source(Parameters &prm)
+  {
+    // A .geo's wires are gmsh's curves: split wire edges put their vertices
+    // there, unless the mesh was displaced off them. An OBJ's wires are
+    // their polylines.
+    Subsection m(prm, "Mesh");
+    if (prm.get("Source") != "file")
+      return;
+    const bool displaced = !is_zero_expression(prm.get("Displacement"));
+    Subsection f(prm, "File");
+    const std::string name      = prm.resolve_path(prm.get("File name"));
+    const std::string extension = std::filesystem::path(name).extension().string();
+    wires_on_polyline           = extension == ".obj";
+    if (extension == ".geo" && !displaced)
+      {
+        wire_geometry = name;
+        wire_scale    = prm.get_positive("Scale");
+      }
   }
 
   std::vector<double> Remeshing::carried_state() const
@@ -163,6 +188,10 @@ namespace lamella
     RemeshSettings s = settings;
     s.passes         = passes;
     s.careful        = careful_left > 0;
+    std::optional<WireCurves> curves; // gmsh open for this remesh only
+    if (!wire_geometry.empty())
+      s.wire_curves = &curves.emplace(wire_geometry, wire_scale);
+    s.wires_on_polyline = wires_on_polyline;
     last             = remesh(state, s, &vanished);
     // Ten careful remeshes after one that needed it, then the fast one is
     // tried again (10bubbles.obj: the fast one intersected at every step).

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <lamella/mesh/wire_curves.h>
 #include <lamella/physics/film_state.h>
 
 #include <array>
@@ -67,9 +68,19 @@ namespace lamella
     /// that moved a film past another at a border breaks it.
     bool regions_agree(unsigned int a, unsigned int b) const;
 
+    /// Where split() puts a wire's new vertex: on gmsh's curve of the wire
+    /// (@p wire_curves, a .geo's wires; not owned), else on the input
+    /// polyline (@p on_polyline: an OBJ's wires) or on the circle through
+    /// the edge and the wire's next vertex (wire_middle, the default).
+    void set_wire_curves(WireCurves *wire_curves, bool on_polyline)
+    {
+      curves            = wire_curves;
+      wires_on_polyline = on_polyline;
+    }
+
     /// Splits edge (a, b) at its middle, every triangle on it in two (so a
     /// Plateau border splits with all its films). A wire edge's new vertex
-    /// goes on the wire's curve (wire_middle). Returns the new vertex or
+    /// goes on the wire's curve (set_wire_curves). Returns the new vertex or
     /// invalid_unsigned_int.
     unsigned int split(unsigned int a, unsigned int b);
     /// Removes vertex @p a into @p b if the result is a valid labelled mesh
@@ -162,6 +173,8 @@ namespace lamella
 
     std::vector<SurfaceMesh::WireEdge>       wire_edges;
     dealii::types::boundary_id               default_wire_id;
+    WireCurves                              *curves            = nullptr;
+    bool                                     wires_on_polyline = false;
     bool                                     labelled;
     std::vector<char>                        triangle_alive;
     /// Triangles by the grid cells their boxes touch (cell size: the input's

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <lamella/mesh/wire_curves.h>
 #include <lamella/physics/film_state.h>
 
 #include <array>
@@ -44,6 +45,12 @@ namespace lamella
     /// With check_intersections: check every edit for clearance at once,
     /// without the fast attempt first.
     bool         careful = false;
+    /// Where a split wire edge's new vertex goes: on gmsh's curve of the
+    /// wire (a .geo's wires), else on the input polyline (wires_on_polyline:
+    /// an OBJ's) or on the circle through the edge and the next wire vertex
+    /// (generated or displaced meshes: exact for rings and straight wires).
+    WireCurves  *wire_curves       = nullptr;
+    bool         wires_on_polyline = false;
   };
 
   /// Where a Plateau border vanished (T1): the point it left and the two

@@ -35,6 +35,8 @@ namespace lamella
     void run(FilmState &state, unsigned int passes);
     /// The lengths in metres from the reference length and the unit.
     void set_lengths();
+    /// Where the wires' curves are (subsection Mesh).
+    void parse_wire_source(Parameters &prm);
 
     RemeshSettings settings;
     double         target = 1, reference_length = 0, pop_separation = 0.25, t1_length = 0.2;
@@ -47,6 +49,11 @@ namespace lamella
     unsigned int   careful_left = 0;
     double         minimum_quality = 0.3;
     bool           improve_input = true, t1 = true, check_intersections = true;
+    /// A .geo whose curves the wires are (empty: none), the mesh's scale
+    /// on it; an OBJ's wires stay on their polylines.
+    std::string    wire_geometry;
+    double         wire_scale        = 1;
+    bool           wires_on_polyline = false;
     RemeshReport   last;
     std::vector<VanishedBorder> vanished;
     std::map<std::string, double> seconds;
