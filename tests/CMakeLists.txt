@@ -81,7 +81,7 @@ lamella_test_program(test_foam junction_constant junction_split junction_blob fo
 lamella_test_program(test_output thickness_rate hdf5_velocity)
 lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble border_normal_space
   volume_correction_weights weight relaxation_slide collapse_diagnosis mass_round_off auto_solver double_bubble_merge remeshed_equilibria four_bubbles_border_collapse ten_bubbles_clearance ten_bubbles_relax twenty_bubbles_steps)
-lamella_test_program(test_remesh transfer_sampling liquid_through_edits velocity_transfer t1_pairing ten_bubbles_plateau thickness_adaptivity)
+lamella_test_program(test_remesh transfer_sampling liquid_through_edits velocity_transfer t1_pairing pocket_closure wedge_retraction ten_bubbles_plateau thickness_adaptivity)
 # The authors' mesh lives beside the checkout (../shared/meshes); where it is
 # missing the case says so and CTest counts it as skipped, not passed.
 set_tests_properties(test_remesh.ten_bubbles_plateau test_motion.ten_bubbles_clearance PROPERTIES SKIP_RETURN_CODE 77)

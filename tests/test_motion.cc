@@ -1053,10 +1053,15 @@ namespace
                      quiet({"Mesh/File/File name=" + obj, "Mesh/File/Face labels=" + labels,
                             "Simulation/Stages=remesh, normal motion", "Normal motion/Minimum quality=0.005",
                             "Normal motion/Hold slivers=true", "Simulation/End time=0.03"}));
-    unsigned int crossing_steps = 0, held = 0, late_t1 = 0, retries = 0;
+    unsigned int crossing_steps = 0, held = 0, late_t1 = 0, retries = 0, off_plateau = 0;
     double       drift          = 0;
     sim.observe_steps([&](const FilmState &state) {
       crossing_steps += !intersecting_triangles(state.mesh, 1).empty();
+      if (state.step >= 2)
+        {
+          const PlateauCounts counts = count_plateau(state.mesh);
+          off_plateau = std::max(off_plateau, counts.borders_other + counts.junctions_other);
+        }
       held += state.report.clearance_limited;
       drift = std::max(drift, air_volume_drift(state));
       if (state.step > 15)
@@ -1078,6 +1083,11 @@ namespace
     // The fast remesh intersected at the same narrow gap every step: after
     // one retry the next ten remeshes are careful at once.
     check("10bubbles moving: fast remeshes retried", retries <= 4, retries, "<= 4 in 30 steps");
+    // The input's 43 edges of four films and 58 junction points off four
+    // borders, all resolved from step 2 on (the last six: wedges of the
+    // outside air meeting at a point, retracted).
+    check("10bubbles moving: Plateau's laws from step 2 on (borders of three films, junctions of four borders)",
+          off_plateau == 0, off_plateau, "0 off in any step");
   }
 
   /// prm/ten_bubbles_relax.prm, 60 ms: the gmsh cluster, whose borders are
@@ -1158,10 +1168,13 @@ namespace
   /// with Hold slivers they are held instead of crushed (also after the
   /// clearance has moved the others) and the run goes on (it stopped at
   /// step 2), its air volumes and liquid kept, no film through another.
+  /// A sliver that a step does not make worse (at step 31: across a film
+  /// that narrows to 50 um between two borders, whose zip would pop back)
+  /// does not stop it.
   void twenty_bubbles_steps()
   {
     Simulation sim(source_dir + "/prm/ten_bubbles_relax.prm",
-                   quiet({"Mesh/Bubble cluster/Number of bubbles=20", "Simulation/End time=0.01", "Images/Interval=0",
+                   quiet({"Mesh/Bubble cluster/Number of bubbles=20", "Simulation/End time=0.04", "Images/Interval=0",
                           "Output/Interval=0"}));
     unsigned int held = 0;
     sim.observe_steps([&](const FilmState &state) { held += state.report.slivers_held; });
@@ -1169,7 +1182,7 @@ namespace
     const std::string stopped = run_to_end(sim, summary);
     std::cout << "  " << sim.state().mesh.n_vertices() << " vertices, steps " << sim.state().step
               << ", vertex steps held at slivers " << held << "\n";
-    check("twenty bubbles: 10 steps without a stop", stopped.empty() && sim.state().step == 10,
+    check("twenty bubbles: 40 steps without a stop", stopped.empty() && sim.state().step == 40,
           stopped.empty() ? std::to_string(sim.state().step) + " steps" : stopped);
     check("twenty bubbles: slivers held", held > 0, held, "> 0");
     check("twenty bubbles: air volumes", summary.final.volume_drift < 1e-10, summary.final.volume_drift, "< 1e-10");

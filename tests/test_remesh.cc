@@ -20,6 +20,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <random>
 #include <set>
 
@@ -301,6 +302,182 @@ namespace
     check("four films on one edge: labels agree with the order about every edge", disagree == 0, disagree, "0");
   }
 
+  /// Four tetrahedral bubbles about a pocket: a regular tetrahedron's
+  /// cones from its centre are the bubbles (six films, four borders from
+  /// the centre), and about the centre a tetrahedron @p pocket times as
+  /// large is a pocket labelled @p inside (0: the outside air) in place of
+  /// the junction point.
+  SurfaceMesh pocket_cluster(double pocket, int inside)
+  {
+    SurfaceMesh mesh;
+    const std::array<dealii::Point<3>, 4> P{{{0.01, 0.01, 0.01}, {0.01, -0.01, -0.01}, {-0.01, 0.01, -0.01}, {-0.01, -0.01, 0.01}}};
+    for (const auto &p : P)
+      mesh.vertices.push_back(p);
+    for (const auto &p : P)
+      mesh.vertices.push_back(pocket * p);
+    // Bubble k + 1 is the cone over the face opposite P_k; its triangle
+    // oriented so that its normal points into region front (at @p towards).
+    const auto add = [&](std::array<unsigned int, 3> v, int behind, int front, const dealii::Point<3> &towards) {
+      const auto &a = mesh.vertices[v[0]], &b = mesh.vertices[v[1]], &c = mesh.vertices[v[2]];
+      if (dealii::cross_product_3d(b - a, c - a) * (towards - (a + b + c) / 3.) < 0)
+        std::swap(v[1], v[2]);
+      mesh.triangles.push_back(v);
+      mesh.regions.push_back({{behind, front}});
+    };
+    for (unsigned int k = 0; k < 4; ++k)
+      {
+        const unsigned int i = (k + 1) % 4, j = (k + 2) % 4, l = (k + 3) % 4;
+        add({{i, j, l}}, int(k) + 1, 0, 2. * P[i] + 2. * P[j] + 2. * P[l]); // the cluster's outside
+        add({{4 + i, 4 + j, 4 + l}}, inside, int(k) + 1, P[i] + P[j] + P[l]); // the pocket's
+      }
+    for (unsigned int i = 0; i < 4; ++i)
+      for (unsigned int j = i + 1; j < 4; ++j)
+        {
+          // Film (i, j) between the two bubbles whose cones hold P_i and P_j.
+          unsigned int k = 0;
+          while (k == i || k == j)
+            ++k;
+          unsigned int l = 6 - i - j - k;
+          const dealii::Point<3> in_l = (P[i] + P[j] + P[k]) / 3.; // bubble l + 1 holds P_i, P_j, P_k
+          add({{i, j, 4 + j}}, int(k) + 1, int(l) + 1, in_l);
+          add({{i, 4 + j, 4 + i}}, int(k) + 1, int(l) + 1, in_l);
+        }
+    validate_and_orient(mesh, "pocket cluster");
+    return mesh;
+  }
+
+  /// T1 where a pocket of the outside air vanishes: four bubbles about a
+  /// small tetrahedral pocket of outside air (as T1s close it in among the
+  /// bubbles of a cluster, where nothing holds it up) meet at one junction
+  /// point at its middle, with Plateau's counts and the liquid kept; a
+  /// pocket of a bubble (its air volume holds it) or one wider than the
+  /// target length stays.
+  void pocket_closure()
+  {
+    for (const auto &[pocket, inside] : std::vector<std::pair<double, int>>{{0.05, 0}, {0.05, 5}, {0.5, 0}})
+      {
+        FilmState      state = film_at_rest(pocket_cluster(pocket, inside), [](const dealii::Point<3> &p) {
+          return 500e-9 * (1 + 10 * p[2]);
+        });
+        unsigned int   m          = 0;
+        const auto     start      = vertex_components(state.mesh, m);
+        const auto     before     = component_masses(state, start, m);
+        RemeshSettings s;
+        s.target_length  = 0.3 * 0.02 * std::sqrt(2.);
+        s.passes         = 0;
+        s.smoothing      = 0;
+        s.t1             = true;
+        s.t1_length      = 0.2 * s.target_length;
+        s.pop_separation = 0.25 * s.target_length;
+        const RemeshReport  r      = remesh(state, s);
+        const PlateauCounts counts = count_plateau(state.mesh);
+        unsigned int        facing_outside = 0;
+        for (const auto &regions : state.mesh.regions)
+          facing_outside += (regions[0] == 0) != (regions[1] == 0);
+        const std::string what = inside == 0 ? std::string(pocket < 0.1 ? "small" : "wide") + " pocket of outside air"
+                                             : "pocket of a bubble";
+        if (inside == 0 && pocket < 0.1)
+          {
+            double at = 1;
+            for (unsigned int v = 0; v < state.mesh.n_vertices(); ++v)
+              at = std::min(at, state.mesh.vertices[v].norm());
+            const auto end   = vertex_components(state.mesh, m);
+            const auto after = component_masses(state, end, m);
+            check(what + ": closed (one T1), only the cluster's 4 outer triangles face the outside",
+                  r.pockets == 1 && facing_outside == 4 && state.mesh.n_triangles() == 10, r.pockets, "1");
+            check(what + ": one junction point at its middle", at < 1e-15, at, "< 1e-15 m");
+            check(what + ": Plateau's counts (5 junction points of four borders, borders of three films)",
+                  counts.junctions_four == 5 && counts.junctions_other == 0 && counts.borders_other == 0,
+                  counts.junctions_four, "5");
+            check(what + ": liquid kept", m == 1 && std::abs(after[0] / before[0] - 1) < 1e-13,
+                  std::abs(after[0] / before[0] - 1), "< 1e-13");
+          }
+        else
+          check(what + ": stays", r.pockets == 0 && state.mesh.n_triangles() == 20, r.pockets, "0");
+      }
+  }
+
+  /// Three wedges of the outside air reaching in between two bubbles to
+  /// one point (as T1s left them on 10bubbles.obj): bubble 1 above the
+  /// plane z = 0, bubble 2 below, their film in the plane except in three
+  /// wedges of 20 degrees (at 0, 120 and 240 degrees) where a tent of two
+  /// films (1|0 above, 2|0 below) holds the outside air. The point has six
+  /// borders and no Plateau shape; the wedges retract from it onto tips of
+  /// their own, and the film 1|2 closes over the point.
+  void wedge_retraction()
+  {
+    SurfaceMesh mesh;
+    mesh.vertices.push_back({0, 0, 0});
+    const double r = 0.01, lift = 0.002;
+    const auto   ray = [&](double degrees, double z) {
+      mesh.vertices.push_back({r * std::cos(degrees * M_PI / 180), r * std::sin(degrees * M_PI / 180), z});
+      return mesh.vertices.size() - 1;
+    };
+    const auto add = [&](unsigned int a, unsigned int b, int behind, int front, const Tangent &towards) {
+      std::array<unsigned int, 3> v{{0, a, b}};
+      if (dealii::cross_product_3d(mesh.vertices[a], mesh.vertices[b]) * towards < 0)
+        std::swap(v[1], v[2]);
+      mesh.triangles.push_back(v);
+      mesh.regions.push_back({{behind, front}});
+    };
+    const Tangent                            up({0, 0, 1});
+    std::vector<std::array<unsigned int, 2>> to_next; // the plane film's last triangle before each next wedge
+    for (const double start : {0., 120., 240.})
+      {
+        // The wedge's two borders, its tent, then the plane film to the next wedge.
+        const unsigned int a = ray(start, 0), b = ray(start + 20, 0);
+        const unsigned int top = ray(start + 10, lift), bottom = ray(start + 10, -lift);
+        add(a, top, 0, 1, up);
+        add(top, b, 0, 1, up);
+        add(a, bottom, 0, 2, -up);
+        add(bottom, b, 0, 2, -up);
+        unsigned int last = b;
+        for (const double at : {start + 45, start + 70, start + 95})
+          {
+            const unsigned int next = ray(at, 0);
+            add(last, next, 2, 1, up);
+            last = next;
+          }
+        to_next.push_back({{last, start == 240 ? 1u : static_cast<unsigned int>(mesh.vertices.size())}});
+      }
+    for (const auto &[last, next] : to_next)
+      add(last, next, 2, 1, up);
+    FilmState          state = film_at_rest(mesh, [](const dealii::Point<3> &) { return 500e-9; });
+    const unsigned int before = count_plateau(state.mesh).junctions_other;
+    RemeshSettings     s;
+    s.target_length  = 0.005;
+    s.passes         = 0;
+    s.smoothing      = 0;
+    s.t1             = true;
+    s.t1_length      = 0.2 * s.target_length;
+    s.pop_separation = 0.25 * s.target_length;
+    const RemeshReport report = remesh(state, s);
+    // Every vertex off the wires with three or more border edges, and
+    // where each wedge's two borders now meet.
+    const JunctionGraph                  g(state.mesh);
+    std::map<unsigned int, unsigned int> borders;
+    for (const auto &e : g.border_edges)
+      for (const unsigned int v : e.vertices)
+        ++borders[v];
+    unsigned int off_plateau = 0, tips = 0;
+    for (const auto &[v, n] : borders)
+      {
+        off_plateau += n > 2 && state.mesh.vertices[v].norm() < 0.9 * r;
+        tips += n == 2 && state.mesh.vertices[v].norm() < 0.9 * r;
+      }
+    const LocalMesh after(state);
+    unsigned int    disagree = 0;
+    for (unsigned int t = 0; t < after.n_triangles(); ++t)
+      for (unsigned int k = 0; k < 3; ++k)
+        disagree += !after.regions_agree(after.triangles[t][k], after.triangles[t][(k + 1) % 3]);
+    // (two: the point itself is then the third wedge's tip)
+    check("three wedges at a point of six borders: two retract (2 T1), no point of three or more borders left",
+          before == 1 && report.pops == 2 && off_plateau == 0, report.pops,
+          "2, and 0 such points (" + std::to_string(off_plateau) + ")");
+    check("three wedges: each on its own tip (three points where a wedge's two borders meet)", tips == 3, tips, "3");
+    check("three wedges: labels agree with the order about every edge", disagree == 0, disagree, "0");
+  }
+
   /// Adaptivity by the thickness: a sphere whose film thickens tenfold
   /// across a band round its equator (h = 500 nm (1 + 0.9 tanh(z / w)),
   /// w = R / 10) and is nearly uniform elsewhere. With Thickness variation
@@ -399,10 +576,11 @@ namespace
     check("10bubbles after the input remesh: border edges without three films", after.borders_other <= 2,
           after.borders_other, "<= 2 (of 43)");
     // The chains' ends where five regions meet are pulled apart by the
-    // vertex pop (9 stay without it); those left are points where one
-    // region meets itself in three cones or six cones meet.
-    check("10bubbles after the input remesh: junction points without four borders", after.junctions_other <= 7,
-          after.junctions_other, "<= 7 (of " + std::to_string(before.junctions_other) + ")");
+    // vertex pop (9 stay without it), wedges of the outside air that meet
+    // at a point retract (6 stay without that); the two left are mended in
+    // the next remesh (test_motion.ten_bubbles_clearance).
+    check("10bubbles after the input remesh: junction points without four borders", after.junctions_other <= 2,
+          after.junctions_other, "<= 2 (of " + std::to_string(before.junctions_other) + ")");
     const auto below = [](const SurfaceMesh &m) {
       unsigned int n = 0;
       for (unsigned int t = 0; t < m.n_triangles(); ++t)
@@ -454,7 +632,7 @@ int main(int argc, char **argv)
   return run_cases(argc, argv, {{"transfer_sampling", transfer_sampling},
                                 {"liquid_through_edits", liquid_through_edits},
                                 {"velocity_transfer", velocity_transfer},
-                                {"t1_pairing", t1_pairing},
+                                {"t1_pairing", t1_pairing}, {"pocket_closure", pocket_closure}, {"wedge_retraction", wedge_retraction},
                                 {"ten_bubbles_plateau", ten_bubbles_plateau},
                                 {"thickness_adaptivity", thickness_adaptivity}});
 }

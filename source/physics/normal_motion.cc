@@ -70,7 +70,8 @@ namespace lamella
                       "quality (and worse than it was) is held for the step (no move, its normal velocity "
                       "0, the air volumes restored by the others): where the 'remesh' stage cannot mend a "
                       "sliver (a junction of an unstable shape), it waits for the films about it instead of "
-                      "stopping the run. This changes the motion there, so it is off unless a scene asks: "
+                      "stopping the run; a triangle below Minimum quality then stops the run only where the "
+                      "step made it worse. This changes the motion there, so it is off unless a scene asks: "
                       "without it such a run stops with the quality diagnosis. Counted per step in "
                       "diagnostics.csv (slivers_held).");
     prm.declare_entry("Minimum quality", "0.05", Patterns::Double(0, 1),
@@ -498,6 +499,12 @@ namespace lamella
     if (keep_shape && keep_clearance)
       hold_slivers(state, dt, relax, weight, correction);
     lap("slivers");
+    // With slivers held, a sliver the step did not make worse (held, or
+    // opening up) is the remesh's to mend, not a reason to stop.
+    std::vector<double> quality_before;
+    if (keep_shape)
+      for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
+        quality_before.push_back(triangle_quality(state.mesh, t));
     std::vector<dealii::Point<3>> x(state.mesh.vertices);
     for (unsigned int i = 0; i < x.size(); ++i)
       {
@@ -510,7 +517,7 @@ namespace lamella
     double       worst = 1;
     unsigned int where = 0;
     for (unsigned int t = 0; t < state.mesh.n_triangles(); ++t)
-      if (const double q = triangle_quality(state.mesh, t); q < worst)
+      if (const double q = triangle_quality(state.mesh, t); q < worst && (!keep_shape || q < quality_before[t]))
         {
           worst = q;
           where = t;

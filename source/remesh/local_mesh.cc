@@ -706,6 +706,81 @@ namespace lamella
     return false;
   }
 
+  bool LocalMesh::close_pocket(const std::vector<unsigned int> &shell)
+  {
+    std::vector<unsigned int> corners;
+    for (const unsigned int t : shell)
+      corners.insert(corners.end(), triangles[t].begin(), triangles[t].end());
+    std::sort(corners.begin(), corners.end());
+    corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+    for (const unsigned int v : corners)
+      if (kind[v] == wire)
+        return false;
+    // Undone as a whole: pockets are rare, a copy is cheap beside a remesh.
+    const LocalMesh before(*this);
+    const unsigned int k = corners.front();
+    dealii::Point<3>   middle;
+    for (const unsigned int v : corners)
+      middle += x[v] / double(corners.size());
+    // The fields at the point: the mean of the corners' samples (the
+    // caller puts back the liquid the shell's triangles took with them).
+    for (auto &field : vertex_fields)
+      {
+        double sum = 0;
+        for (const unsigned int v : corners)
+          sum += field[v];
+        field[k] = sum / corners.size();
+      }
+    if (!normal_velocity.empty())
+      {
+        Tangent sum;
+        for (const unsigned int v : corners)
+          sum += normal_velocity[v];
+        normal_velocity[k] = sum / double(corners.size());
+      }
+    x[k] = middle;
+    for (const unsigned int t : shell)
+      remove_triangle(t);
+    // Every other triangle at a corner is re-pointed to k; one with two
+    // corners (on an edge between them) degenerates and goes.
+    std::vector<unsigned int> at_corners;
+    for (const unsigned int v : corners)
+      at_corners.insert(at_corners.end(), star[v].begin(), star[v].end());
+    std::sort(at_corners.begin(), at_corners.end());
+    at_corners.erase(std::unique(at_corners.begin(), at_corners.end()), at_corners.end());
+    for (const unsigned int t : at_corners)
+      {
+        auto         v     = triangles[t];
+        unsigned int count = 0;
+        for (auto &i : v)
+          if (std::binary_search(corners.begin(), corners.end(), i))
+            {
+              i = k;
+              ++count;
+            }
+        if (count > 1)
+          remove_triangle(t);
+        else
+          set_triangle(t, v);
+      }
+    classify();
+    moved(k);
+    // No two triangles on the same three vertices, the films agree about
+    // the point, nothing intersects.
+    bool valid = kind[k] == junction && star_agrees(k) && star_clear(k);
+    for (unsigned int i = 0; valid && i < star[k].size(); ++i)
+      for (unsigned int j = i + 1; valid && j < star[k].size(); ++j)
+        {
+          auto a = triangles[star[k][i]], b = triangles[star[k][j]];
+          std::sort(a.begin(), a.end());
+          std::sort(b.begin(), b.end());
+          valid = a != b;
+        }
+    if (!valid)
+      *this = before;
+    return valid;
+  }
+
   bool LocalMesh::pinch(unsigned int a, unsigned int b, unsigned int c)
   {
     // a, b, c: border vertices joined pairwise by film edges of three

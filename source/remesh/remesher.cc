@@ -340,6 +340,7 @@ namespace lamella
         }
       if (settings.t1)
         {
+          report.pockets += close_pockets(mesh, settings.target_length);
           report.pops += pop_junction_points(mesh, settings.pop_separation, vanished, settings.target_length);
           // Each vanished border's point, followed to the junction point
           // nearest it; gone where none is near.
@@ -367,7 +368,7 @@ namespace lamella
       // collapses that leave no triangle below 0.4 where it was worse
       // (looser ones here let the motion fold 10bubbles.obj's films over
       // at step 4; none left the gmsh cluster stopping at step 5).
-      if (report.pops + report.zips > 0)
+      if (report.t1_events() > 0)
         {
           RemeshSettings mend   = settings;
           mend.collapse_quality = std::max(settings.collapse_quality, 0.4);

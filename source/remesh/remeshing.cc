@@ -213,10 +213,10 @@ namespace lamella
         (state.step == 0 ? " (films that cross, or touch along more than a shared edge)" :
                            " (a film passed through another in the motion: try a smaller time step)"));
     state.report.remesh_edits += last.splits + last.collapses + last.flips;
-    state.report.t1_events += last.pops + last.zips;
+    state.report.t1_events += last.t1_events();
     state.report.remesh_retries += last.retried;
     total_edits += last.splits + last.collapses + last.flips;
-    total_t1 += last.pops + last.zips;
+    total_t1 += last.t1_events();
     ++events;
   }
 

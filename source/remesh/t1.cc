@@ -172,6 +172,58 @@ namespace lamella
     }
   } // namespace
 
+  unsigned int close_pockets(LocalMesh &mesh, double size)
+  {
+    const auto outside = [&](unsigned int t) { return (mesh.regions[t][0] == 0) != (mesh.regions[t][1] == 0); };
+    const auto small   = [&](unsigned int t, const dealii::Point<3> &centre) {
+      for (unsigned int k = 0; k < 3; ++k)
+        {
+          const unsigned int a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
+          if (!(mesh.length(a, b) < size && mesh.x[a].distance(centre) < size))
+            return false;
+        }
+      return true;
+    };
+    unsigned int              closed = 0;
+    std::vector<char>         seen(mesh.n_triangles(), 0);
+    std::vector<unsigned int> shell;
+    for (unsigned int seed = 0; seed < mesh.n_triangles(); ++seed)
+      {
+        if (!mesh.alive(seed) || seen[seed] || !outside(seed))
+          continue;
+        const dealii::Point<3> centre = mesh.x[mesh.triangles[seed][0]];
+        if (!small(seed, centre))
+          continue;
+        // The triangles facing the outside joined to the seed by edges, as
+        // long as they stay small and near it.
+        shell.assign(1, seed);
+        seen[seed]   = 1;
+        bool pocket  = true;
+        for (unsigned int i = 0; i < shell.size() && pocket; ++i)
+          for (unsigned int k = 0; k < 3 && pocket; ++k)
+            {
+              const unsigned int a = mesh.triangles[shell[i]][k], b = mesh.triangles[shell[i]][(k + 1) % 3];
+              unsigned int       on_shell = 0;
+              for (const unsigned int t : mesh.edge_triangles(a, b))
+                if (outside(t))
+                  {
+                    ++on_shell;
+                    if (!seen[t])
+                      {
+                        seen[t] = 1;
+                        shell.push_back(t);
+                        pocket = small(t, centre);
+                      }
+                  }
+              // Closed: every edge of a pocket's shell is on two of its triangles.
+              pocket = pocket && on_shell == 2;
+            }
+        if (pocket && shell.size() >= 4 && mesh.close_pocket(shell))
+          ++closed;
+      }
+    return closed;
+  }
+
   unsigned int four_film_edges(const LocalMesh &mesh)
   {
     const auto valence = edge_valences(mesh);

@@ -193,6 +193,9 @@ namespace lamella
       std::vector<Cut>     cuts;
       std::array<int, 2>   new_film{{-1, -1}};
       double               rate = std::numeric_limits<double>::max(); ///< d(area)/d(separation)
+      /// The borders each copy must end with (empty: four, or two where the
+      /// triangle form opened a region into itself).
+      std::vector<unsigned int> borders;
     };
 
     Tangent force(const LocalMesh &mesh, unsigned int v, const std::vector<unsigned int> &star,
@@ -352,6 +355,61 @@ namespace lamella
       return pop;
     }
 
+    /// A wedge of one region R reaching in to v between two films, along
+    /// two borders of the same three regions (a cone bounded by only two
+    /// fans: no Plateau point has one; where T1s brought three wedges of
+    /// the outside air together between two bubbles on 10bubbles.obj, or one
+    /// into a junction point), retracts from v: its two films go to a copy
+    /// of v moved into the wedge, and the film P|Q across its mouth closes
+    /// over v with a new triangle at each of the two borders.
+    VertexPop retraction(const LocalMesh &mesh, unsigned int v, const std::vector<unsigned int> &star,
+                         const std::vector<FilmFan> &fans)
+    {
+      const auto ends = [](const FilmFan &fan) { return std::minmax(fan.path.front(), fan.path.back()); };
+      for (unsigned int f = 0; f < fans.size(); ++f)
+        for (unsigned int g = f + 1; g < fans.size(); ++g)
+          {
+            if (ends(fans[f]) != ends(fans[g]) || fans[f].path.front() == fans[f].path.back())
+              continue;
+            int R = -1;
+            for (const int c : fans[f].film)
+              if (has(fans[g].film, c))
+                R = c;
+            if (R < 0 || std::count_if(fans.begin(), fans.end(), [&](const FilmFan &h) { return has(h.film, R); }) != 2)
+              continue;
+            VertexPop pop;
+            pop.side.assign(star.size(), 0);
+            for (const unsigned int k : {f, g})
+              for (const unsigned int t : fans[k].triangle)
+                pop.side[position(star, t)] = 1;
+            const unsigned int w1 = fans[f].path.front(), w2 = fans[f].path.back();
+            const Tangent      out = unit(unit(mesh.x[w1] - mesh.x[v]) + unit(mesh.x[w2] - mesh.x[v]));
+            if (out.norm() == 0)
+              continue;
+            // The film across the mouth: the third fan at each border.
+            std::vector<unsigned int> mouth;
+            for (const unsigned int w : {w1, w2})
+              for (unsigned int h = 0; h < fans.size(); ++h)
+                if (h != f && h != g && (fans[h].path.front() == w || fans[h].path.back() == w))
+                  {
+                    mouth.push_back(h);
+                    const unsigned int reference =
+                      fans[h].path.front() == w ? fans[h].triangle.front() : fans[h].triangle.back();
+                    pop.cuts.push_back({w, reference, {{0, 1}}});
+                  }
+            if (mouth.size() != 2 || mouth[0] == mouth[1])
+              continue;
+            unsigned int borders = 0;
+            for (const unsigned int w : mesh.neighbours(v))
+              borders += mesh.edge_triangles(v, w).size() >= 3;
+            pop.offset  = {Tangent(), out};
+            pop.borders = {borders - 2, 2};
+            rate_of(mesh, v, star, pop);
+            return pop;
+          }
+      return VertexPop();
+    }
+
     bool apply(LocalMesh &mesh, unsigned int v, const std::vector<unsigned int> &star, const VertexPop &pop,
                double separation)
     {
@@ -388,9 +446,10 @@ namespace lamella
         mesh.moved(u);
       // Each copy is Plateau's point: four borders of three films; and
       // every edge about them agrees on its regions.
-      for (const unsigned int u : copy)
+      for (unsigned int c = 0; c < copy.size(); ++c)
         {
-          unsigned int borders = 0;
+          const unsigned int u       = copy[c];
+          unsigned int       borders = 0;
           for (const unsigned int w : mesh.neighbours(u))
             {
               const unsigned int films = mesh.edge_triangles(u, w).size();
@@ -403,7 +462,7 @@ namespace lamella
           // (two where the triangle form opened one region into itself:
           // the copies are then points of ordinary borders)
           const bool opened = pop.offset.size() == 3 && pop.new_film[0] < 0;
-          if (borders != (opened ? 2u : 4u))
+          if (borders != (!pop.borders.empty() ? pop.borders[c] : opened ? 2u : 4u))
             return false;
           if (!mesh.star_clear(u))
             return false;
@@ -425,6 +484,22 @@ namespace lamella
         std::vector<FilmFan>            fans;
         if (!fans_at(mesh, v, star, cones, fans))
           continue;
+        if (const VertexPop wedge = retraction(mesh, v, star, fans); wedge.rate < 0)
+          {
+            for (const double fraction : {1., 0.3, 0.1, 0.03})
+              {
+                LocalMesh trial = mesh;
+                if (apply(trial, v, star, wedge, fraction * separation))
+                  {
+                    mesh = std::move(trial);
+                    mesh.classify();
+                    ++popped;
+                    --v; // v again: another wedge may reach it
+                    break;
+                  }
+              }
+            continue;
+          }
         // Four borders and four regions is Plateau's point; five cones
         // pull apart into two such points on a new border of three films.
         if (cones.label.size() != 5)

@@ -102,6 +102,12 @@ namespace lamella
     /// the six triangles on the chords go, and the three borders become
     /// one. False (nothing changed) where the films would not agree.
     bool pinch(unsigned int a, unsigned int b, unsigned int c);
+    /// T1 where a pocket of the outside air vanishes: the closed @p shell
+    /// of triangles about it goes and its vertices become one junction
+    /// point at their middle (four bubbles that met about a pocket meet
+    /// at a point). False (nothing changed) where the films about it would
+    /// not agree, a shell vertex is on a wire, or it would intersect.
+    bool close_pocket(const std::vector<unsigned int> &shell);
     /// Flips a film edge (two triangles of one film) if that raises the
     /// worse triangle's quality and the film is flat there within
     /// @p min_normal_dot (cosine of the dihedral angle).

@@ -67,6 +67,7 @@ namespace lamella
   struct RemeshReport
   {
     unsigned int splits = 0, collapses = 0, flips = 0, zips = 0, pops = 0;
+    unsigned int pockets = 0; ///< pockets of the outside air closed (T1)
     double       worst_quality_before = 1, worst_quality_after = 1;
     /// max over components |put-back factor - 1|: how much liquid the
     /// edits themselves moved (the sampled fields' change of integral).
@@ -78,7 +79,8 @@ namespace lamella
     /// remesh had made the surface intersect).
     std::vector<std::array<unsigned int, 2>> intersections;
     bool                                     careful = false, retried = false;
-    bool         changed() const { return splits + collapses + flips + zips + pops > 0; }
+    bool         changed() const { return splits + collapses + flips + zips + pops + pockets > 0; }
+    unsigned int t1_events() const { return zips + pops + pockets; }
   };
 
   /// Mean edge length of a mesh.

@@ -24,6 +24,15 @@ namespace lamella
   /// edge (a, b) would separate, with the pairing its tension prefers.
   std::array<int, 2> pop_film_regions(const LocalMesh &mesh, unsigned int a, unsigned int b);
 
+  /// T1 where a pocket of the outside air vanishes: the outside (region
+  /// 0) has no volume to hold it up, so where T1s closed a piece of it in
+  /// among bubbles it shrinks to nothing, its films to single triangles
+  /// and its liquid onto vertices of no area. A closed shell of triangles
+  /// facing the outside, every edge shorter than @p size [m] and every
+  /// vertex within @p size of one, becomes one junction point
+  /// (LocalMesh::close_pocket). Returns the pockets closed.
+  unsigned int close_pockets(LocalMesh &mesh, double size);
+
   /// T1 at a point (Da et al. 2015's vertex pop): where five regions (as
   /// cones: a region can meet itself there) meet at one vertex, six
   /// Plateau borders as a vanished border leaves, exactly one pair does not
