@@ -1042,7 +1042,7 @@ namespace
   /// stops the run). With it the surface never intersects (checked after
   /// every step, exact predicates), vertices are held where films come
   /// near, and the air volumes stay exact although the held vertices take
-  /// no part in their correction. 30 steps, with the slivers held (at
+  /// no part in their correction. 100 steps, with the slivers held (at
   /// step 13 a triangle falls below the 0.005 asked here otherwise).
   void ten_bubbles_clearance()
   {
@@ -1052,27 +1052,32 @@ namespace
     Simulation   sim(source_dir + "/benchmarks/ten_bubbles.prm",
                      quiet({"Mesh/File/File name=" + obj, "Mesh/File/Face labels=" + labels,
                             "Simulation/Stages=remesh, normal motion", "Normal motion/Minimum quality=0.005",
-                            "Normal motion/Hold slivers=true", "Simulation/End time=0.03"}));
-    unsigned int crossing_steps = 0, held = 0, late_t1 = 0, retries = 0, off_plateau = 0;
+                            "Normal motion/Hold slivers=true", "Simulation/End time=0.1"}));
+    unsigned int crossing_steps = 0, held = 0, late_t1 = 0, retries = 0, off_plateau = 0, off_later = 0, off_end = 0;
     double       drift          = 0;
     sim.observe_steps([&](const FilmState &state) {
       crossing_steps += !intersecting_triangles(state.mesh, 1).empty();
       if (state.step >= 2)
         {
           const PlateauCounts counts = count_plateau(state.mesh);
-          off_plateau = std::max(off_plateau, counts.borders_other + counts.junctions_other);
+          const unsigned int  off    = counts.borders_other + counts.junctions_other;
+          (state.step <= 30 ? off_plateau : off_later) = std::max(state.step <= 30 ? off_plateau : off_later, off);
+          off_end = off;
         }
       held += state.report.clearance_limited;
       drift = std::max(drift, air_volume_drift(state));
-      if (state.step > 15)
+      if (state.step > 15 && state.step <= 30)
         late_t1 += state.report.t1_events;
-      retries += state.report.remesh_retries;
+      if (state.step <= 30)
+        retries += state.report.remesh_retries;
     });
     RunSummary        summary;
     const std::string stopped = run_to_end(sim, summary);
     std::cout << "  steps " << sim.state().step << ", vertex steps held " << held << ", T1 events in steps 16-30 "
               << late_t1 << ", remeshes made again careful " << retries << "\n";
-    check("10bubbles moving: 30 steps without a stop", stopped.empty() && sim.state().step == 30,
+    std::cout << "  points off Plateau's laws in steps 31-100: at most " << off_later << ", at step 100: " << off_end
+              << "\n";
+    check("10bubbles moving: 100 steps without a stop", stopped.empty() && sim.state().step == 100,
           stopped.empty() ? std::to_string(sim.state().step) + " steps" : stopped);
     check("10bubbles moving: no step leaves intersecting films", crossing_steps == 0, crossing_steps, "0");
     check("10bubbles moving: vertices held by the clearance", held > 0, held, "> 0");
@@ -1086,8 +1091,12 @@ namespace
     // The input's 43 edges of four films and 58 junction points off four
     // borders, all resolved from step 2 on (the last six: wedges of the
     // outside air meeting at a point, retracted).
-    check("10bubbles moving: Plateau's laws from step 2 on (borders of three films, junctions of four borders)",
+    check("10bubbles moving: Plateau's laws in steps 2-30 (borders of three films, junctions of four borders)",
           off_plateau == 0, off_plateau, "0 off in any step");
+    // A point the T1 hysteresis holds off Plateau's shape (from step 40:
+    // the outside air meeting itself about three bubbles) is pulled apart
+    // once its vanished border is forgotten (50 remeshes).
+    check("10bubbles moving: Plateau's laws at step 100", off_end == 0, off_end, "0");
   }
 
   /// prm/ten_bubbles_relax.prm, 60 ms: the gmsh cluster, whose borders are

@@ -348,7 +348,9 @@ namespace
                    [](std::string &b) { b.resize(b.size() / 2); }, "truncated");
     expect_refusal("an empty file", out, [](std::string &b) { b.clear(); }, "truncated");
     expect_refusal("another format version", out,
-                   [](std::string &b) { b[12] = static_cast<char>(b[12] + 1); }, "checkpoint format version 2");
+                   [](std::string &b) { b[12] = static_cast<char>(b[12] + 1); },
+                   "checkpoint format version " + std::to_string(checkpoint_format_version + 1) +
+                     ", this lamella reads version " + std::to_string(checkpoint_format_version));
     expect_refusal("a file that is no checkpoint", out,
                    [](std::string &b) { b = "subsection Simulation\nend\n" + b; }, "not a lamella checkpoint");
     expect_refusal("a resume that changes the physics", out, [](std::string &) {}, "would change the run",

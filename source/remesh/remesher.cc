@@ -355,7 +355,7 @@ namespace lamella
                     nearest = mesh.x[v].distance(b.at);
                     at      = v;
                   }
-              if (at != dealii::numbers::invalid_unsigned_int)
+              if (at != dealii::numbers::invalid_unsigned_int && ++b.age <= vanished_border_memory)
                 {
                   b.at = mesh.x[at];
                   kept.push_back(b);

@@ -137,18 +137,19 @@ namespace lamella
     std::vector<double> out{reference_length, double(events), double(total_edits), double(total_t1),
                             double(careful_left)};
     for (const auto &b : vanished)
-      out.insert(out.end(), {b.at[0], b.at[1], b.at[2], double(b.regions[0]), double(b.regions[1])});
+      out.insert(out.end(), {b.at[0], b.at[1], b.at[2], double(b.regions[0]), double(b.regions[1]), double(b.age)});
     return out;
   }
 
   void Remeshing::restore_carried_state(const std::vector<double> &state)
   {
-    if (state.size() >= 5 && (state.size() - 5) % 5 == 0)
+    if (state.size() >= 5 && (state.size() - 5) % 6 == 0)
       {
         vanished.clear();
-        for (unsigned int k = 5; k < state.size(); k += 5)
+        for (unsigned int k = 5; k < state.size(); k += 6)
           vanished.push_back({dealii::Point<3>(state[k], state[k + 1], state[k + 2]),
-                              {{int(state[k + 3]), int(state[k + 4])}}});
+                              {{int(state[k + 3]), int(state[k + 4])}},
+                              static_cast<unsigned int>(state[k + 5])});
         reference_length = state[0];
         events           = static_cast<unsigned int>(state[1]);
         total_edits      = static_cast<unsigned int>(state[2]);

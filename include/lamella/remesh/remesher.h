@@ -61,7 +61,13 @@ namespace lamella
   {
     dealii::Point<3>   at;
     std::array<int, 2> regions; ///< ascending
+    unsigned int       age = 0; ///< remeshes since it vanished
   };
+
+  /// Remeshes a vanished border is remembered: long enough that the
+  /// motion settles what the T1 left, short enough that a point the
+  /// memory holds off Plateau's shape is pulled apart in the end.
+  constexpr unsigned int vanished_border_memory = 50;
 
   /// What one remesh did, and what it cost.
   struct RemeshReport
