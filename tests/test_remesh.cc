@@ -302,6 +302,20 @@ namespace
     check("four films on one edge: labels agree with the order about every edge", disagree == 0, disagree, "0");
   }
 
+  /// The T1 operations alone (no split, collapse, flip or smoothing
+  /// passes) at target length @p L, with the scenes' T1 fractions of it.
+  RemeshSettings t1_only(double L)
+  {
+    RemeshSettings s;
+    s.target_length  = L;
+    s.passes         = 0;
+    s.smoothing      = 0;
+    s.t1             = true;
+    s.t1_length      = 0.2 * L;
+    s.pop_separation = 0.25 * L;
+    return s;
+  }
+
   /// Four tetrahedral bubbles about a pocket: a regular tetrahedron's
   /// cones from its centre are the bubbles (six films, four borders from
   /// the centre), and about the centre a tetrahedron @p pocket times as
@@ -362,14 +376,7 @@ namespace
         unsigned int   m          = 0;
         const auto     start      = vertex_components(state.mesh, m);
         const auto     before     = component_masses(state, start, m);
-        RemeshSettings s;
-        s.target_length  = 0.3 * 0.02 * std::sqrt(2.);
-        s.passes         = 0;
-        s.smoothing      = 0;
-        s.t1             = true;
-        s.t1_length      = 0.2 * s.target_length;
-        s.pop_separation = 0.25 * s.target_length;
-        const RemeshReport  r      = remesh(state, s);
+        const RemeshReport  r      = remesh(state, t1_only(0.3 * 0.02 * std::sqrt(2.)));
         const PlateauCounts counts = count_plateau(state.mesh);
         unsigned int        facing_outside = 0;
         for (const auto &regions : state.mesh.regions)
@@ -444,14 +451,7 @@ namespace
       add(last, next, 2, 1, up);
     FilmState          state = film_at_rest(mesh, [](const dealii::Point<3> &) { return 500e-9; });
     const unsigned int before = count_plateau(state.mesh).junctions_other;
-    RemeshSettings     s;
-    s.target_length  = 0.005;
-    s.passes         = 0;
-    s.smoothing      = 0;
-    s.t1             = true;
-    s.t1_length      = 0.2 * s.target_length;
-    s.pop_separation = 0.25 * s.target_length;
-    const RemeshReport report = remesh(state, s);
+    const RemeshReport report = remesh(state, t1_only(0.005));
     // Every vertex off the wires with three or more border edges, and
     // where each wedge's two borders now meet.
     const JunctionGraph                  g(state.mesh);

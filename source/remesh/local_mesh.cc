@@ -708,11 +708,14 @@ namespace lamella
 
   bool LocalMesh::close_pocket(const std::vector<unsigned int> &shell)
   {
+    const auto sort_unique = [](std::vector<unsigned int> &v) {
+      std::sort(v.begin(), v.end());
+      v.erase(std::unique(v.begin(), v.end()), v.end());
+    };
     std::vector<unsigned int> corners;
     for (const unsigned int t : shell)
       corners.insert(corners.end(), triangles[t].begin(), triangles[t].end());
-    std::sort(corners.begin(), corners.end());
-    corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+    sort_unique(corners);
     for (const unsigned int v : corners)
       if (kind[v] == wire)
         return false;
@@ -746,8 +749,7 @@ namespace lamella
     std::vector<unsigned int> at_corners;
     for (const unsigned int v : corners)
       at_corners.insert(at_corners.end(), star[v].begin(), star[v].end());
-    std::sort(at_corners.begin(), at_corners.end());
-    at_corners.erase(std::unique(at_corners.begin(), at_corners.end()), at_corners.end());
+    sort_unique(at_corners);
     for (const unsigned int t : at_corners)
       {
         auto         v     = triangles[t];
