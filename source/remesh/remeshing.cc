@@ -61,7 +61,9 @@ namespace lamella
                       "Read only with Improve input mesh: rounds for the input.");
     prm.declare_entry("T1", "true", Patterns::Bool(),
                       "Pull apart edges where four films meet (Plateau's laws allow three) into a new "
-                      "film between the two bubbles that did not touch.");
+                      "film between the two bubbles that did not touch; zip films thinner than T1 length, "
+                      "pull points of five regions apart, retract wedges of one region that reach a point "
+                      "and close pockets of the outside air smaller than an edge (doc/remeshing.md).");
     prm.declare_entry("T1 length", "0.2", Patterns::Double(0, 1),
                       "Read only with T1: a film narrower than this [x L] (a chord between two of its "
                       "Plateau borders) is zipped shut there: its borders become one edge of four films, "
