@@ -29,6 +29,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <unistd.h>
+#include <filesystem>
 #include <iomanip>
 #include <limits>
 #include <map>
@@ -861,6 +863,61 @@ namespace
           seam, "< 0.05 of the edge");
   }
 
+  /// An OBJ's wire is its polyline: a flat film on a 12-gon (written here)
+  /// remeshed at 0.4 mean edges keeps every wire vertex on the polygon's
+  /// sides (the circle rule would bow them out onto the circumcircle).
+  void obj_polyline_wire()
+  {
+    const std::string obj = std::filesystem::temp_directory_path().string() + "/lamella-polygon-" +
+                            std::to_string(::getpid()) + ".obj";
+    const unsigned int n = 12;
+    const double       R = 0.03;
+    std::vector<dealii::Point<3>> corner;
+    {
+      std::ofstream out(obj);
+      out << "v 0 0 0\n";
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          corner.emplace_back(R * std::cos(2 * M_PI * k / n), R * std::sin(2 * M_PI * k / n), 0);
+          out << "v " << corner.back()[0] << " " << corner.back()[1] << " 0\n";
+        }
+      for (unsigned int k = 0; k < n; ++k)
+        out << "f 1 " << k + 2 << " " << (k + 1) % n + 2 << "\n";
+    }
+    // (the corners as written: the polygon the film is held by)
+    corner = read_mesh(obj).vertices;
+    corner.erase(corner.begin());
+    Simulation sim(source_dir + "/prm/catenoid.prm",
+                   quiet({"Images/Interval=0", "Mesh/File/File name=" + obj, "Simulation/Stages=remesh, normal motion",
+                          "Remeshing/Target edge length=0.4", "Simulation/End time=0.002"}));
+    sim.run();
+    std::filesystem::remove(obj);
+    const SurfaceMesh  &mesh = sim.state().mesh;
+    const EdgeIncidence edges(mesh);
+    double              off  = 0;
+    unsigned int        wire = 0;
+    for (unsigned int e = 0; e < edges.n_edges(); ++e)
+      if (edges.valence(e) == 1)
+        {
+          ++wire;
+          for (const unsigned int v : edges.vertices[e])
+            {
+              // Distance to the nearest side of the polygon.
+              double nearest = 1;
+              for (unsigned int k = 0; k < n; ++k)
+                {
+                  const Tangent side = corner[(k + 1) % n] - corner[k], r = mesh.vertices[v] - corner[k];
+                  const double  s    = std::clamp(r * side / side.norm_square(), 0., 1.);
+                  nearest            = std::min(nearest, (r - s * side).norm());
+                }
+              off = std::max(off, nearest);
+            }
+        }
+    check("OBJ 12-gon remeshed at 0.4 mean edges: wire edges 12 -> " + std::to_string(wire) +
+            ", every wire vertex on the polygon",
+          off < 1e-15 && wire >= 2 * n, off, "< 1e-15 m");
+  }
+
   /// Remeshing does not change where a film settles: the catenoid's neck
   /// and the cube frame's film area with the 'remesh' stage (every 5 steps)
   /// against without, after the same time.
@@ -908,6 +965,7 @@ namespace
                         " ring edges, every ring vertex on its circle",
                       off < 1e-12 && ring > sim.state().mesh.n_vertices() / 1000, off, "< 1e-12 relative");
                 twisted_loop_wire();
+                obj_polyline_wire();
               }
           }
         const double difference = std::abs(measure[1] / measure[0] - 1);

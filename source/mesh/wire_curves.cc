@@ -30,7 +30,19 @@ namespace lamella
     gmsh::vectorpair groups;
     gmsh::model::getPhysicalGroups(groups, 1);
     for (const auto &[dim, tag] : groups)
-      gmsh::model::getEntitiesForPhysicalGroup(dim, tag, curves[dealii::types::boundary_id(tag)]);
+      {
+        auto &of_wire = curves[dealii::types::boundary_id(tag)];
+        gmsh::model::getEntitiesForPhysicalGroup(dim, tag, of_wire);
+        for (const int c : of_wire)
+          {
+            std::vector<double> low, high, ends;
+            gmsh::model::getParametrizationBounds(1, c, low, high);
+            gmsh::model::getValue(1, c, {low[0], high[0]}, ends);
+            const double size = std::hypot(ends[0], ends[1], ends[2]) + std::hypot(ends[3], ends[4], ends[5]);
+            parameter[c]      = {low[0], high[0] - low[0],
+                                 std::hypot(ends[0] - ends[3], ends[1] - ends[4], ends[2] - ends[5]) <= 1e-9 * size};
+          }
+      }
   }
 
   namespace
@@ -79,17 +91,13 @@ namespace lamella
         gmsh::model::getParametrization(1, c, closest, t);
         // A closed curve's parameter jumps at its seam: the edge's middle is
         // then half a period away from the plain mean.
-        std::vector<double> low, high, ends;
-        gmsh::model::getParametrizationBounds(1, c, low, high);
-        gmsh::model::getValue(1, c, {low[0], high[0]}, ends);
-        const double period = high[0] - low[0];
-        double       middle = 0.5 * (t[0] + t[1]);
-        if (gap(ends, {ends[3], ends[4], ends[5]}, 0) <= tolerance && std::abs(t[0] - t[1]) > 0.5 * period)
-          middle += middle < low[0] + 0.5 * period ? 0.5 * period : -0.5 * period;
+        const Parameter &range  = parameter[c];
+        double           middle = 0.5 * (t[0] + t[1]);
+        if (range.closed && std::abs(t[0] - t[1]) > 0.5 * range.period)
+          middle += middle < range.low + 0.5 * range.period ? 0.5 * range.period : -0.5 * range.period;
         std::vector<double> m;
         gmsh::model::getValue(1, c, {middle}, m);
         const dealii::Point<3> p(scale * m[0], scale * m[1], scale * m[2]);
-        // A parameter far from arc length could put it off the edge.
         // Near the chord's middle (an arc of an edge bows out by far less);
         // a parameter far from arc length could put it elsewhere.
         if (p.distance(0.5 * (a + b)) <= 0.25 * a.distance(b))

@@ -40,5 +40,13 @@ namespace lamella
     double                                               scale;
     std::unique_ptr<GmshSession>                         session;
     std::map<dealii::types::boundary_id, std::vector<int>> curves; ///< the model's curves of each wire
+    /// Per model curve: its parameter's start and range, and whether it is
+    /// closed (its parameter jumps at the seam).
+    struct Parameter
+    {
+      double low = 0, period = 1;
+      bool   closed = false;
+    };
+    std::map<int, Parameter> parameter;
   };
 } // namespace lamella
