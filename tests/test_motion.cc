@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <unistd.h>
 #include <filesystem>
 #include <iomanip>
@@ -825,6 +826,24 @@ namespace
     check("double bubble merge: liquid through every remesh", worst_mass < 1e-13, worst_mass, "< 1e-13");
   }
 
+  /// The number of wire edges (one film) of @p mesh and the largest
+  /// @p off_curve of their vertices.
+  std::pair<unsigned int, double> wire_vertices_off(const SurfaceMesh                                     &mesh,
+                                                    const std::function<double(const dealii::Point<3> &)> &off_curve)
+  {
+    const EdgeIncidence edges(mesh);
+    unsigned int        wire = 0;
+    double              off  = 0;
+    for (unsigned int e = 0; e < edges.n_edges(); ++e)
+      if (edges.valence(e) == 1)
+        {
+          ++wire;
+          for (const unsigned int v : edges.vertices[e])
+            off = std::max(off, off_curve(mesh.vertices[v]));
+        }
+    return {wire, off};
+  }
+
   /// A .geo's wire is gmsh's curve: the twisted loop's spline wire (a
   /// saddle, no circle) remeshed at 0.4 mean edges keeps every wire vertex
   /// on the spline (the circle through an edge and its neighbour is off it
@@ -837,18 +856,9 @@ namespace
                           "Simulation/End time=0.002"}));
     const unsigned int before = read_mesh(source_dir + "/meshes/twisted_loop.geo").wire_edges.size();
     sim.run();
-    const SurfaceMesh  &mesh = sim.state().mesh;
-    const EdgeIncidence edges(mesh);
-    WireCurves          spline(source_dir + "/meshes/twisted_loop.geo", 1);
-    double              off = 0;
-    unsigned int        wire = 0;
-    for (unsigned int e = 0; e < edges.n_edges(); ++e)
-      if (edges.valence(e) == 1)
-        {
-          ++wire;
-          for (const unsigned int v : edges.vertices[e])
-            off = std::max(off, spline.distance(1, mesh.vertices[v]));
-        }
+    WireCurves spline(source_dir + "/meshes/twisted_loop.geo", 1);
+    const auto [wire, off] =
+      wire_vertices_off(sim.state().mesh, [&](const dealii::Point<3> &p) { return spline.distance(1, p); });
     check("twisted loop remeshed at 0.4 mean edges: wire edges " + std::to_string(before) + " -> " +
             std::to_string(wire) + ", every wire vertex on gmsh's spline",
           off < 1e-11 && wire >= 2 * before, off, "< 1e-11 m");
@@ -892,27 +902,17 @@ namespace
                           "Remeshing/Target edge length=0.4", "Simulation/End time=0.002"}));
     sim.run();
     std::filesystem::remove(obj);
-    const SurfaceMesh  &mesh = sim.state().mesh;
-    const EdgeIncidence edges(mesh);
-    double              off  = 0;
-    unsigned int        wire = 0;
-    for (unsigned int e = 0; e < edges.n_edges(); ++e)
-      if (edges.valence(e) == 1)
+    // Distance to the nearest side of the polygon.
+    const auto [wire, off] = wire_vertices_off(sim.state().mesh, [&](const dealii::Point<3> &p) {
+      double nearest = 1;
+      for (unsigned int k = 0; k < n; ++k)
         {
-          ++wire;
-          for (const unsigned int v : edges.vertices[e])
-            {
-              // Distance to the nearest side of the polygon.
-              double nearest = 1;
-              for (unsigned int k = 0; k < n; ++k)
-                {
-                  const Tangent side = corner[(k + 1) % n] - corner[k], r = mesh.vertices[v] - corner[k];
-                  const double  s    = std::clamp(r * side / side.norm_square(), 0., 1.);
-                  nearest            = std::min(nearest, (r - s * side).norm());
-                }
-              off = std::max(off, nearest);
-            }
+          const Tangent side = corner[(k + 1) % n] - corner[k], r = p - corner[k];
+          const double  s    = std::clamp(r * side / side.norm_square(), 0., 1.);
+          nearest            = std::min(nearest, (r - s * side).norm());
         }
+      return nearest;
+    });
     check("OBJ 12-gon remeshed at 0.4 mean edges: wire edges 12 -> " + std::to_string(wire) +
             ", every wire vertex on the polygon",
           off < 1e-15 && wire >= 2 * n, off, "< 1e-15 m");
