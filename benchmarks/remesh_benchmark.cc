@@ -9,7 +9,8 @@
 //     worst triangle falls below the remesh quality (what the scene needs),
 //     one core and two;
 //  3. the same on the authors' 10bubbles.obj with its labels (how far it
-//     gets, and why it stops).
+//     gets, and why it stops);
+//  the motion's solver as each case runs fastest (printed and in the CSV).
 // Release build. Writes remesh_benchmark.csv into --csv-dir only.
 //
 //   lamella-remesh-benchmark [--source-dir DIR] [--csv-dir DIR] [--steps N]
@@ -64,7 +65,7 @@ int main(int argc, char **argv)
   try
     {
       std::ofstream csv = benchmarks::csv_file(csv_dir, "remesh_benchmark.csv");
-      csv << "mesh,case,threads,steps_done,ms_per_step,flow_ms,motion_ms,remesh_ms,remesh_edit_ms,"
+      csv << "mesh,case,threads,motion_solver,steps_done,ms_per_step,flow_ms,motion_ms,remesh_ms,remesh_edit_ms,"
              "remesh_rebuild_ms,remesh_transfer_ms,intersection_check_ms,stop\n";
 
       // 1. One event.
@@ -104,25 +105,32 @@ int main(int argc, char **argv)
                   << std::fixed << std::setprecision(1) << ms * (edit + rebuild + transfer + check)
                   << " ms = edit " << ms * edit << " + rebuild " << ms * rebuild << " + transfer " << ms * transfer
                   << " + intersection check " << ms * check << " (" << edits / events << " edits per event)\n";
-        csv << "giantBubble,one event," << dealii::MultithreadInfo::n_threads() << ",0,"
+        csv << "giantBubble,one event," << dealii::MultithreadInfo::n_threads() << ",,0,"
             << ms * (edit + rebuild + transfer + check) << ",0,0," << ms * (edit + rebuild + transfer) << ","
             << ms * edit << "," << ms * rebuild << "," << ms * transfer << "," << ms * check << ",\n";
       }
 
       // 2 and 3. Per step.
+      // The motion's solver as each case runs fastest: Jacobi-CG where the
+      // mesh changes at (nearly) every step (an AMG hierarchy would be built
+      // anew each time), ML AMG kept for Preconditioner reuse steps where
+      // it does not.
       struct Case
       {
         std::string mesh, label;
         unsigned int interval;
+        std::string motion_solver;
       };
-      for (const Case &c : {Case{"giantBubble", "remesh every step", 1}, Case{"giantBubble", "remesh when needed", 0},
-                            Case{"10bubbles", "remesh every step", 1}})
+      for (const Case &c : {Case{"giantBubble", "remesh every step", 1, "cg"},
+                            Case{"giantBubble", "remesh when needed", 0, "amg"},
+                            Case{"10bubbles", "remesh every step", 1, "cg"},
+                            Case{"10bubbles", "remesh when needed", 0, "cg"}})
         for (const unsigned int threads : {1u, 2u})
           {
             dealii::MultithreadInfo::set_thread_limit(threads);
             const bool                 foam = c.mesh == "10bubbles";
             std::vector<std::string>   o = {"Simulation/Stages=remesh, film flow, normal motion",
-                                            "Linear solver/Method=auto", "Normal motion/Solver=cg",
+                                            "Linear solver/Method=auto", "Normal motion/Solver=" + c.motion_solver,
                                             "Remeshing/Interval=" + std::to_string(c.interval),
                                             "Simulation/Time step=0.001",
                                             "Simulation/End time=" + std::to_string(steps * 0.001),
@@ -149,13 +157,15 @@ int main(int argc, char **argv)
                 s = sim.summary();
               }
             const double flow = part(s, "film flow"), motion = part(s, "normal motion"), re = part(s, "remesh");
-            std::cout << c.mesh << ", flow + motion + " << c.label << ", " << threads << " thread(s): " << s.steps
+            std::cout << c.mesh << ", flow + motion (" << c.motion_solver << ") + " << c.label << ", " << threads
+                      << " thread(s): " << s.steps
                       << " steps, " << std::fixed << std::setprecision(1) << flow + motion + re
                       << " ms/step (flow " << flow << ", motion " << motion << ", remesh " << re << ": edit "
                       << part(s, "remesh: edit") << ", rebuild " << part(s, "remesh: rebuild") << ", transfer "
                       << part(s, "remesh: transfer") << ", intersection check " << part(s, "remesh: intersection check")
                       << ")" << (s.status == "completed" ? "" : "; " + s.status + ": " + s.diagnosis) << "\n";
-            csv << c.mesh << "," << c.label << "," << threads << "," << s.steps << "," << flow + motion + re << ","
+            csv << c.mesh << "," << c.label << "," << threads << "," << c.motion_solver << "," << s.steps << ","
+                << flow + motion + re << ","
                 << flow << "," << motion << "," << re << "," << part(s, "remesh: edit") << ","
                 << part(s, "remesh: rebuild") << "," << part(s, "remesh: transfer") << ","
                 << part(s, "remesh: intersection check") << "," << (s.status == "completed" ? "" : s.status) << "\n";

@@ -53,7 +53,7 @@ add_test(NAME interference_colour COMMAND test_interference_colour)
 # checkpoints, interruption by signals, SIGKILL at random instants.
 lamella_test_program(test_restart flow_coupled flow_trapezoidal flow_tr_bdf2 flow_upwind flow_split flow_bfecc_sphere waves_crank_nicolson
   waves_symplectic transport motion_bubble motion_catenoid mesh_from_checkpoint damaged old_checkpoint remesh_double_bubble
-  remesh_four_bubbles_t1)
+  remesh_four_bubbles_t1 remesh_when_needed)
 add_test(NAME interruption COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interruption_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 add_test(NAME kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_test.sh $<TARGET_FILE:lamella> ${CMAKE_SOURCE_DIR})
 # A checkpoint resumes only its own run: copied ones refused, moved folders continue.
@@ -80,11 +80,12 @@ lamella_test_program(test_foam junction_constant junction_split junction_blob fo
   fill_from_junction continuity foam_waves foam_solvers)
 lamella_test_program(test_output thickness_rate hdf5_velocity)
 lamella_test_program(test_motion catenoid oscillation stability_limit volume_and_mass stability_map double_bubble border_normal_space
-  volume_correction_weights weight relaxation_slide collapse_diagnosis mass_round_off auto_solver double_bubble_merge remeshed_equilibria four_bubbles_border_collapse ten_bubbles_clearance ten_bubbles_relax twenty_bubbles_steps)
+  volume_correction_weights weight relaxation_slide collapse_diagnosis mass_round_off auto_solver double_bubble_merge remeshed_equilibria four_bubbles_border_collapse ten_bubbles_clearance ten_bubbles_when_needed ten_bubbles_relax twenty_bubbles_steps)
 lamella_test_program(test_remesh transfer_sampling liquid_through_edits velocity_transfer t1_pairing pocket_closure wedge_retraction ten_bubbles_plateau thickness_adaptivity)
 # The authors' mesh lives beside the checkout (../shared/meshes); where it is
 # missing the case says so and CTest counts it as skipped, not passed.
-set_tests_properties(test_remesh.ten_bubbles_plateau test_motion.ten_bubbles_clearance PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(test_remesh.ten_bubbles_plateau test_motion.ten_bubbles_clearance test_motion.ten_bubbles_when_needed
+  test_restart.remesh_when_needed PROPERTIES SKIP_RETURN_CODE 77)
 
 # Every program (the application, the benchmarks, the test runners, the fuzz
 # replays) prints usage for --help and refuses an unknown or incomplete

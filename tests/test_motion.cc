@@ -1094,6 +1094,20 @@ namespace
     return drift;
   }
 
+  /// The authors' 10bubbles.obj with its labels (../shared/meshes), moving:
+  /// remesh + normal motion holding slivers, with @p more; exits 77
+  /// (skipped) where the mesh is missing.
+  std::vector<std::string> ten_bubbles_moving(std::vector<std::string> more)
+  {
+    const std::string obj = shared_mesh("10bubbles.obj"), labels = shared_mesh("10bubbles_flabel.txt");
+    if (obj.empty() || labels.empty())
+      std::exit(77);
+    more.insert(more.begin(), {"Mesh/File/File name=" + obj, "Mesh/File/Face labels=" + labels,
+                               "Simulation/Stages=remesh, normal motion", "Normal motion/Minimum quality=0.005",
+                               "Normal motion/Hold slivers=true"});
+    return quiet(more);
+  }
+
   /// The authors' 10bubbles.obj moving (remesh + normal motion, dt 1 ms):
   /// its films meet almost tangentially and start at 2.8 m/s, so without
   /// the clearance two films cross in the second step (the remesh's check
@@ -1104,13 +1118,7 @@ namespace
   /// step 13 a triangle falls below the 0.005 asked here otherwise).
   void ten_bubbles_clearance()
   {
-    const std::string obj = shared_mesh("10bubbles.obj"), labels = shared_mesh("10bubbles_flabel.txt");
-    if (obj.empty() || labels.empty())
-      std::exit(77);
-    Simulation   sim(source_dir + "/benchmarks/ten_bubbles.prm",
-                     quiet({"Mesh/File/File name=" + obj, "Mesh/File/Face labels=" + labels,
-                            "Simulation/Stages=remesh, normal motion", "Normal motion/Minimum quality=0.005",
-                            "Normal motion/Hold slivers=true", "Simulation/End time=0.1"}));
+    Simulation   sim(source_dir + "/benchmarks/ten_bubbles.prm", ten_bubbles_moving({"Simulation/End time=0.1"}));
     unsigned int crossing_steps = 0, held = 0, late_t1 = 0, retries = 0, off_plateau = 0, off_later = 0, off_end = 0;
     double       drift          = 0;
     sim.observe_steps([&](const FilmState &state) {
@@ -1155,6 +1163,33 @@ namespace
     // the outside air meeting itself about three bubbles) is pulled apart
     // once its vanished border is forgotten (50 remeshes).
     check("10bubbles moving: Plateau's laws at step 100", off_end == 0, off_end, "0");
+  }
+
+  /// 10bubbles.obj remeshed only when its triangles ask (Interval = 0): the
+  /// slivers the motion holds, which no remesh mends, do not call for a
+  /// remesh at every step (they did: the rule of the worst triangle), and
+  /// the T1s still bring it to Plateau's laws.
+  void ten_bubbles_when_needed()
+  {
+    Simulation   sim(source_dir + "/benchmarks/ten_bubbles.prm",
+                     ten_bubbles_moving({"Remeshing/Interval=0", "Simulation/End time=0.06"}));
+    unsigned int remeshes = 0, crossing_steps = 0, off_end = 0;
+    sim.observe_steps([&](const FilmState &state) {
+      remeshes += state.report.remeshes;
+      crossing_steps += !intersecting_triangles(state.mesh, 1).empty();
+      const PlateauCounts counts = count_plateau(state.mesh);
+      off_end                    = counts.borders_other + counts.junctions_other;
+    });
+    RunSummary        summary;
+    const std::string stopped = run_to_end(sim, summary);
+    std::cout << "  steps " << sim.state().step << ", remeshes " << remeshes << ", off Plateau's laws at the end "
+              << off_end << "\n";
+    check("10bubbles remeshed when needed: 60 steps without a stop", stopped.empty() && sim.state().step == 60,
+          stopped.empty() ? std::to_string(sim.state().step) + " steps" : stopped);
+    check("10bubbles remeshed when needed: no step leaves intersecting films", crossing_steps == 0, crossing_steps, "0");
+    check("10bubbles remeshed when needed: held slivers do not remesh every step", remeshes <= 45, remeshes,
+          "<= 45 in 60 steps");
+    check("10bubbles remeshed when needed: Plateau's laws at step 60", off_end == 0, off_end, "0");
   }
 
   /// prm/ten_bubbles_relax.prm, 60 ms: the gmsh cluster, whose borders are
@@ -1752,6 +1787,7 @@ int main(int argc, char **argv)
                                 {"remeshed_equilibria", remeshed_equilibria},
                                 {"four_bubbles_border_collapse", four_bubbles_border_collapse},
                                 {"ten_bubbles_clearance", ten_bubbles_clearance},
+                                {"ten_bubbles_when_needed", ten_bubbles_when_needed},
                                 {"ten_bubbles_relax", ten_bubbles_relax},
                                 {"twenty_bubbles_steps", twenty_bubbles_steps}});
 }

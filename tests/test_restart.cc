@@ -426,6 +426,21 @@ namespace
                   source + "/prm/double_bubble_merge.prm", {"Remeshing/Interval=1"}, 0.002, 20);
   }
 
+  /// 10bubbles.obj remeshed only when its triangles ask: the checkpoint
+  /// carries how many slivers the last remesh left (the resumed run would
+  /// otherwise remesh for them at once, where the whole one did not).
+  void remesh_when_needed()
+  {
+    const std::string obj = shared_mesh("10bubbles.obj"), labels = shared_mesh("10bubbles_flabel.txt");
+    if (obj.empty() || labels.empty())
+      std::exit(77);
+    bit_identical("10bubbles (remesh when needed, held slivers)", source + "/benchmarks/ten_bubbles.prm",
+                  {"Mesh/File/File name=" + obj, "Mesh/File/Face labels=" + labels,
+                   "Simulation/Stages=remesh, normal motion", "Normal motion/Minimum quality=0.005",
+                   "Normal motion/Hold slivers=true", "Remeshing/Interval=0"},
+                  0.001, 40, 30);
+  }
+
   /// Resumed at step 295, between a T1's border collapse (step 291) and
   /// the vertex pop (step 300) of the four-bubble scene (coarse, as
   /// test_motion's): the
@@ -459,5 +474,6 @@ int main(int argc, char **argv)
                     {"damaged", damaged},
                     {"old_checkpoint", old_checkpoint},
                     {"remesh_double_bubble", remesh_double_bubble},
-                    {"remesh_four_bubbles_t1", remesh_four_bubbles_t1}});
+                    {"remesh_four_bubbles_t1", remesh_four_bubbles_t1},
+                    {"remesh_when_needed", remesh_when_needed}});
 }

@@ -3,6 +3,7 @@
 #include <lamella/remesh/remeshing.h>
 
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -21,11 +22,12 @@ namespace lamella
                       "'mean edge': Target edge length (and the adaptive lengths) relative to the input "
                       "mesh's mean edge length; 'metre': absolute.");
     prm.declare_entry("Interval", "1", Patterns::Integer(0),
-                      "Remesh every this many steps (at the start of the step); 0: only when the worst "
-                      "triangle falls below Minimum quality.");
+                      "Remesh every this many steps (at the start of the step); 0: only by the rule of "
+                      "Minimum quality.");
     prm.declare_entry("Minimum quality", "0.3", Patterns::Double(0, 1),
-                      "Also remesh in any step whose worst triangle shape quality (4 sqrt(3) area / sum "
-                      "of squared edges) is below this.");
+                      "Also remesh in any step with more triangles of shape quality (4 sqrt(3) area / "
+                      "sum of squared edges) below this than the last remesh left (slivers the motion "
+                      "holds are not remeshed again every step).");
     prm.declare_entry("Passes", "2", Patterns::Integer(1, 20),
                       "Rounds of split, collapse and flip per remesh.");
     prm.declare_entry("Split above", "1.3333333333", Patterns::Double(1),
@@ -136,8 +138,8 @@ namespace lamella
 
   std::vector<double> Remeshing::carried_state() const
   {
-    std::vector<double> out{reference_length, double(events), double(total_edits), double(total_t1),
-                            double(careful_left)};
+    std::vector<double> out{reference_length, double(events),       double(total_edits),
+                            double(total_t1),  double(careful_left), double(left_below)};
     for (const auto &b : vanished)
       out.insert(out.end(), {b.at[0], b.at[1], b.at[2], double(b.regions[0]), double(b.regions[1]), double(b.age)});
     return out;
@@ -145,10 +147,10 @@ namespace lamella
 
   void Remeshing::restore_carried_state(const std::vector<double> &state)
   {
-    if (state.size() >= 5 && (state.size() - 5) % 6 == 0)
+    if (state.size() >= 6 && state.size() % 6 == 0)
       {
         vanished.clear();
-        for (unsigned int k = 5; k < state.size(); k += 6)
+        for (unsigned int k = 6; k < state.size(); k += 6)
           vanished.push_back({dealii::Point<3>(state[k], state[k + 1], state[k + 2]),
                               {{int(state[k + 3]), int(state[k + 4])}},
                               static_cast<unsigned int>(state[k + 5])});
@@ -157,6 +159,7 @@ namespace lamella
         total_edits      = static_cast<unsigned int>(state[2]);
         total_t1         = static_cast<unsigned int>(state[3]);
         careful_left     = static_cast<unsigned int>(state[4]);
+        left_below       = static_cast<unsigned int>(state[5]);
         set_lengths();
       }
   }
@@ -173,6 +176,14 @@ namespace lamella
     settings.check_intersections = check_intersections;
   }
 
+  unsigned int Remeshing::below(const SurfaceMesh &mesh) const
+  {
+    unsigned int n = 0;
+    for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+      n += triangle_quality(mesh, t) < minimum_quality;
+    return n;
+  }
+
   void Remeshing::initialize(FilmState &state, double)
   {
     // The unit is the input's mean edge (a resumed run gets it back from
@@ -181,7 +192,10 @@ namespace lamella
       reference_length = mean_edge_length(state.mesh);
     set_lengths();
     if (improve_input && state.step == 0 && events == 0)
-      run(state, input_passes);
+      {
+        run(state, input_passes);
+        left_below = below(state.mesh);
+      }
     state.report.remesh_edits_total = total_edits;
     state.report.t1_events_total    = total_t1;
   }
@@ -217,6 +231,7 @@ namespace lamella
                            " (a film passed through another in the motion: try a smaller time step)"));
     state.report.remesh_edits += last.splits + last.collapses + last.flips;
     state.report.t1_events += last.t1_events();
+    ++state.report.remeshes;
     state.report.remesh_retries += last.retried;
     total_edits += last.splits + last.collapses + last.flips;
     total_t1 += last.t1_events();
@@ -225,10 +240,16 @@ namespace lamella
 
   void Remeshing::advance(FilmState &state, double)
   {
-    // The step about to be made is state.step + 1.
-    const bool due = (interval > 0 && state.step % interval == 0) || worst_quality(state.mesh) < minimum_quality;
+    // The step about to be made is state.step + 1. (A sliver left that
+    // the motion mended is no longer counted as left.)
+    const unsigned int now = below(state.mesh);
+    left_below             = std::min(left_below, now);
+    const bool due         = (interval > 0 && state.step % interval == 0) || now > left_below;
     if (due)
-      run(state, settings.passes);
+      {
+        run(state, settings.passes);
+        left_below = below(state.mesh);
+      }
     state.report.remesh_edits_total = total_edits;
     state.report.t1_events_total    = total_t1;
   }

@@ -51,7 +51,9 @@ namespace lamella
   /// The layout version this build writes and reads (doc/reliability.md).
   /// Bumped whenever a section changes its layout; a new section with a new
   /// tag can be added without a bump, as readers skip unknown sections.
-  constexpr std::uint32_t checkpoint_format_version = 2; // 2: vanished borders carry their age
+  /// 2: vanished borders carry their age; 3: the remesh carries the
+  /// slivers it left.
+  constexpr std::uint32_t checkpoint_format_version = 3;
 
   /// DIRECTORY/checkpoint.lamella.
   std::string checkpoint_path(const std::string &directory);

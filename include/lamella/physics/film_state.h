@@ -36,8 +36,9 @@ namespace lamella
     unsigned int t1_events         = 0;
     unsigned int remesh_edits_total = 0;
     unsigned int t1_events_total    = 0;
-    /// Remeshes made again with every edit checked (the fast one made the
-    /// surface intersect) in this step.
+    /// Remeshes made in this step (0 or 1), and of them made again with
+    /// every edit checked (the fast one made the surface intersect).
+    unsigned int remeshes           = 0;
     unsigned int remesh_retries     = 0;
     /// Vertices whose step the normal motion's clearance cut short.
     unsigned int clearance_limited  = 0;

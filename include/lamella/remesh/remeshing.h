@@ -21,9 +21,9 @@ namespace lamella
     void        advance(FilmState &state, double dt) override;
     std::map<std::string, double> part_timings() const override { return seconds; }
     /// The reference length (the input's mean edge), the counts of events,
-    /// edits and T1s, the careful remeshes still to come, and the points
-    /// where borders vanished: a resumed run must not take them from its
-    /// remeshed mesh.
+    /// edits and T1s, the careful remeshes still to come, the slivers the
+    /// last one left, and the points where borders vanished: a resumed run
+    /// must not take them from its remeshed mesh.
     std::vector<double> carried_state() const override;
     void restore_carried_state(const std::vector<double> &state) override;
 
@@ -35,6 +35,8 @@ namespace lamella
     void run(FilmState &state, unsigned int passes);
     /// The lengths in metres from the reference length and the unit.
     void set_lengths();
+    /// The triangles of @p mesh below Minimum quality.
+    unsigned int below(const SurfaceMesh &mesh) const;
     /// Where the wires' curves are (subsection Mesh).
     void parse_wire_source(Parameters &prm);
 
@@ -48,6 +50,10 @@ namespace lamella
     /// edit near the same narrow gap), and trying costs a second remesh.
     unsigned int   careful_left = 0;
     double         minimum_quality = 0.3;
+    /// Triangles below Minimum quality that the last remesh left (slivers
+    /// the motion holds, that it could not mend): the quality rule remeshes
+    /// when there are more, not again for these.
+    unsigned int   left_below = 0;
     bool           improve_input = true, t1 = true, check_intersections = true;
     /// A .geo whose curves the wires are (empty: none), the mesh's scale
     /// on it; an OBJ's wires stay on their polylines.
