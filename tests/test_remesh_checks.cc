@@ -110,6 +110,18 @@ namespace
     check("two overlapping spheres: the point named lies near the crossing plane x = 0.6", std::abs(x - 0.6) < 0.1, x,
           "0.6 +- 0.1 (triangles ~0.15 across)");
 
+    // Against every pair of triangles tested one by one (the box search
+    // and the threads that test its candidates left out).
+    unsigned int brute = 0;
+    const auto   points = [&](unsigned int t) {
+      const auto &v = both.triangles[t];
+      return std::array<dealii::Point<3>, 3>{{both.vertices[v[0]], both.vertices[v[1]], both.vertices[v[2]]}};
+    };
+    for (unsigned int t = 0; t < both.n_triangles(); ++t)
+      for (unsigned int s = t + 1; s < both.n_triangles(); ++s)
+        brute += triangles_meet(both.triangles[t], points(t), both.triangles[s], points(s));
+    check("two overlapping spheres: all pairs found, as by testing every pair", n == brute, n, std::to_string(brute));
+
     const unsigned int apart = count(merged(a, icosphere({2.01, 0, 0}, 1, 8)));
     check("two spheres 0.01 apart: no pairs", apart == 0, apart, "0");
 

@@ -4,6 +4,8 @@
 // CGAL stays in this file: its headers are heavy, and it is compiled alone
 // with the rounding-mode flag CGAL's interval filters need (CMakeLists.txt).
 
+#include <deal.II/base/parallel.h>
+
 #include <lamella/remesh/intersections.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -17,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <mutex>
 
 namespace lamella
 {
@@ -243,18 +246,31 @@ namespace lamella
     // 29 ms instead of 122 ms (cutoff 300: 44 ms, 3000: 34 ms).
     CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), found, std::ptrdiff_t(1000));
 
-    // Every intersecting pair is collected, then the first kept: the box
-    // search's order is its own, the answer should not be.
+    // Every intersecting pair is collected (the candidates tested on all
+    // cores, each range into its own list), then the first kept: the box
+    // search's order and the threads' are their own, the answer should
+    // not be.
     std::vector<std::array<unsigned int, 2>> pairs;
-    for (const auto &[t, s] : candidates)
-      {
-        const TriangleRecord &rt = records[t], &rs = records[s];
-        Corners               a = rt.corners, b = rs.corners;
-        const unsigned int    n = shared_first(a, b);
-        if (rt.degenerate || rs.degenerate ||
-            meet_beyond_shared(a, b, TrianglePlane(a.p[0], a.p[1], a.p[2]), TrianglePlane(b.p[0], b.p[1], b.p[2]), n))
-          pairs.push_back({{t, s}});
-      }
+    std::mutex                               gather;
+    dealii::parallel::apply_to_subranges(
+      std::size_t(0), candidates.size(),
+      [&](std::size_t begin, std::size_t end) {
+        std::vector<std::array<unsigned int, 2>> here;
+        for (std::size_t k = begin; k < end; ++k)
+          {
+            const auto [t, s]        = candidates[k];
+            const TriangleRecord &rt = records[t], &rs = records[s];
+            Corners               a = rt.corners, b = rs.corners;
+            const unsigned int    n = shared_first(a, b);
+            if (rt.degenerate || rs.degenerate ||
+                meet_beyond_shared(a, b, TrianglePlane(a.p[0], a.p[1], a.p[2]),
+                                   TrianglePlane(b.p[0], b.p[1], b.p[2]), n))
+              here.push_back({{t, s}});
+          }
+        const std::lock_guard<std::mutex> lock(gather);
+        pairs.insert(pairs.end(), here.begin(), here.end());
+      },
+      4096);
     std::sort(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
     if (pairs.size() > max_pairs)
