@@ -192,10 +192,7 @@ namespace lamella
       reference_length = mean_edge_length(state.mesh);
     set_lengths();
     if (improve_input && state.step == 0 && events == 0)
-      {
-        run(state, input_passes);
-        left_below = below(state.mesh);
-      }
+      run(state, input_passes);
     state.report.remesh_edits_total = total_edits;
     state.report.t1_events_total    = total_t1;
   }
@@ -236,6 +233,7 @@ namespace lamella
     total_edits += last.splits + last.collapses + last.flips;
     total_t1 += last.t1_events();
     ++events;
+    left_below = below(state.mesh);
   }
 
   void Remeshing::advance(FilmState &state, double)
@@ -246,10 +244,7 @@ namespace lamella
     left_below             = std::min(left_below, now);
     const bool due         = (interval > 0 && state.step % interval == 0) || now > left_below;
     if (due)
-      {
-        run(state, settings.passes);
-        left_below = below(state.mesh);
-      }
+      run(state, settings.passes);
     state.report.remesh_edits_total = total_edits;
     state.report.t1_events_total    = total_t1;
   }
